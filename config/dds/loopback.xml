@@ -1,0 +1,50 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  STAP's default DDS transport: shared memory plus UDP on 127.0.0.1 only, unicast discovery, no multicast.
+  Every participant the STAP runtime creates uses the profile "stap_loopback" unless the user names another
+  (STAP_DDS_PROFILES_FILE + STAP_DDS_PROFILE). UDP stays beside shared memory so that clients written with other
+  DDS vendors (which cannot use Fast DDS's shared memory) can still talk to the graph on this host.
+-->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>stap_shm</transport_id>
+      <type>SHM</type>
+      <!-- Room for large service payloads (a 16 MiB rollout batch travels in fragments of this size). -->
+      <segment_size>4194304</segment_size>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>stap_udp_loopback</transport_id>
+      <type>UDPv4</type>
+      <interfaceWhiteList>
+        <address>127.0.0.1</address>
+      </interfaceWhiteList>
+      <!-- An initial peer without a port stands for this many participant ids on the host (default 4). -->
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <participant profile_name="stap_loopback">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <!-- A crashed component disappears from the graph within a few seconds. -->
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+        <!-- A non-empty metatraffic unicast list is what removes the default multicast locator. -->
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+      <userTransports>
+        <transport_id>stap_shm</transport_id>
+        <transport_id>stap_udp_loopback</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
+</profiles>

@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""Generates YAML converters and a type registry for the STAP IDL files.
+
+fastddsgen gives the C++ types and their TopicDataTypes; this adds, for every struct and enum of the same
+files, `to_yaml`/`from_yaml` (strict: unknown keys, wrong types and non-finite numbers are named) and a
+registry entry so that tools such as stapctl can echo and call any STAP topic or service by its DDS type name.
+
+Understands the IDL subset the project uses: modules, enums, (@final, @key) structs, primitive types, string,
+sequence<T[, N]>, fixed arrays T name[N], and references to types of the same or an included file.
+
+Usage: generate_yaml_codec.py OUT_DIR FILE.idl ...
+"""
+import os
+import re
+import sys
+
+PRIMITIVES = {
+    "boolean": "bool", "octet": "uint8_t", "char": "char", "short": "int16_t",
+    "unsigned short": "uint16_t", "long": "int32_t", "unsigned long": "uint32_t",
+    "long long": "int64_t", "unsigned long long": "uint64_t", "float": "float", "double": "double",
+    "string": "std::string",
+}
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    return re.sub(r"//[^\n]*", "", text)
+
+
+def parse(path):
+    text = strip_comments(open(path).read())
+    text = re.sub(r"(?m)^\s*#[^\n]*", "", text)  # preprocessor lines: includes and guards
+    tokens = re.findall(r"@\w+|[A-Za-z_][A-Za-z0-9_]*|\d+|[{}<>;,\[\]]", text)
+    enums, structs = [], []
+    scope = []
+    pending_braces = []
+    i = 0
+    while i < len(tokens):
+        t = tokens[i]
+        if t == "module":
+            scope.append(tokens[i + 1])
+            pending_braces.append("module")
+            i += 3
+        elif t == "enum":
+            name = tokens[i + 1]
+            j = i + 3
+            values = []
+            while tokens[j] != "}":
+                if tokens[j] != ",":
+                    values.append(tokens[j])
+                j += 1
+            enums.append(("::".join(scope + [name]), values))
+            i = j + 2
+        elif t == "struct":
+            name = tokens[i + 1]
+            j = i + 3
+            fields = []
+            while tokens[j] != "}":
+                key = False
+                while tokens[j].startswith("@"):
+                    key = key or tokens[j] == "@key"
+                    j += 1
+                type_tokens = []
+                depth = 0
+                while True:
+                    tok = tokens[j]
+                    if tok == "<":
+                        depth += 1
+                    elif tok == ">":
+                        depth -= 1
+                    if depth == 0 and tok not in ("<", ">", ",") and tokens[j + 1] in (";", "["):
+                        if type_tokens and not (type_tokens[-1] == "<" or type_tokens[-1] == ","):
+                            break
+                    type_tokens.append(tok)
+                    j += 1
+                fname = tokens[j]
+                j += 1
+                array = None
+                if tokens[j] == "[":
+                    array = int(tokens[j + 1])
+                    j += 3
+                j += 1  # ;
+                fields.append((fname, parse_type(type_tokens), array, key))
+            structs.append(("::".join(scope + [name]), fields))
+            i = j + 2
+        elif t == "}":
+            if pending_braces:
+                pending_braces.pop()
+                scope.pop()
+            i += 2 if i + 1 < len(tokens) and tokens[i + 1] == ";" else 1
+        elif t.startswith("@"):
+            i += 1
+        else:
+            raise SystemExit(f"{path}: unexpected token '{t}'")
+    return enums, structs
+
+
+def parse_type(tokens):
+    """Returns ('prim', cpp) | ('seq', inner) | ('named', name)."""
+    if tokens[0] == "sequence":
+        inner_tokens = tokens[2:]
+        depth = 0
+        for k, tok in enumerate(inner_tokens):
+            if tok == "<":
+                depth += 1
+            elif tok == ">":
+                if depth == 0:
+                    inner_tokens = inner_tokens[:k]
+                    break
+                depth -= 1
+            elif tok == "," and depth == 0:
+                inner_tokens = inner_tokens[:k]
+                break
+        return ("seq", parse_type(inner_tokens))
+    name = " ".join(tokens)
+    if name in PRIMITIVES:
+        return ("prim", PRIMITIVES[name])
+    return ("named", tokens[-1])
+
+
+def main():
+    out_dir = sys.argv[1]
+    files = sys.argv[2:]
+    enums, structs = [], []
+    for f in files:
+        e, s = parse(f)
+        enums += e
+        structs += s
+    enum_names = {n.split("::")[-1]: n for n, _ in enums}
+    struct_names = {n.split("::")[-1]: n for n, _ in structs}
+
+    def cpp_type(t):
+        kind, val = t
+        if kind == "prim":
+            return val
+        if kind == "seq":
+            return f"std::vector<{cpp_type(val)}>"
+        return enum_names.get(val) or struct_names[val]
+
+    headers = [os.path.splitext(os.path.basename(f))[0] for f in files]
+    h = ["// Generated by generate_yaml_codec.py from the STAP IDL files. Do not edit.", "#pragma once", "",
+         "#include <yaml-cpp/yaml.h>", "", "#include <string>", ""]
+    h += [f"#include \"{name}.h\"" for name in headers]
+    h += ["", "namespace stap_interfaces {", ""]
+    c = ["// Generated by generate_yaml_codec.py from the STAP IDL files. Do not edit.",
+         "#include \"stap_interfaces/yaml_codec.hpp\"", "", "#include \"stap_interfaces/yaml_codec_support.hpp\"",
+         "#include \"stap_interfaces/detail/make_type_entry.hpp\"", ""]
+    c += [f"#include \"{name}PubSubTypes.h\"" for name in headers]
+    c += ["", "namespace stap_interfaces {", ""]
+    for name, values in enums:
+        h.append(f"const char* to_string({name} value);")
+        h.append(f"/// @throws YamlCodecError when `text` is not an enumerator of {name.split('::')[-1]}.")
+        h.append(f"void from_string(const std::string& text, {name}& value, const std::string& path);")
+        c.append(f"const char* to_string({name} value) {{")
+        c.append("  switch (value) {")
+        for v in values:
+            c.append(f"    case {'::'.join(name.split('::')[:-1])}::{v}: return \"{v}\";")
+        c.append("  }")
+        c.append("  return \"<invalid>\";")
+        c.append("}")
+        c.append(f"void from_string(const std::string& text, {name}& value, const std::string& path) {{")
+        for v in values:
+            c.append(f"  if (text == \"{v}\") {{ value = {'::'.join(name.split('::')[:-1])}::{v}; return; }}")
+        allowed = ", ".join(values)
+        c.append(f"  throw YamlCodecError(path, \"'\" + text + \"' is not one of {{{allowed}}}\");")
+        c.append("}")
+        c.append("")
+    for name, fields in structs:
+        h.append(f"YAML::Node to_yaml(const {name}& value);")
+        h.append(f"/// Strict: unknown keys, wrong types and non-finite numbers throw YamlCodecError naming the key.")
+        h.append(f"void from_yaml(const YAML::Node& node, {name}& value, const std::string& path = \"\");")
+        c.append(f"YAML::Node to_yaml(const {name}& value) {{")
+        c.append("  YAML::Node node(YAML::NodeType::Map);")
+        for fname, ftype, array, _ in fields:
+            c.append(f"  node[\"{fname}\"] = encode(value.{fname}());")
+        c.append("  return node;")
+        c.append("}")
+        c.append(f"void from_yaml(const YAML::Node& node, {name}& value, const std::string& path) {{")
+        known = ", ".join(f"\"{f[0]}\"" for f in fields)
+        c.append(f"  expect_map(node, path, {{{known}}});")
+        for fname, ftype, array, _ in fields:
+            c.append(f"  if (node[\"{fname}\"]) decode(node[\"{fname}\"], value.{fname}(), join(path, \"{fname}\"));")
+        c.append("}")
+        c.append("")
+    h += ["", "}  // namespace stap_interfaces", ""]
+    c.append("const std::vector<TypeEntry>& all_types() {")
+    c.append("  static const std::vector<TypeEntry> types = {")
+    for name, fields in structs:
+        field_names = [f[0] for f in fields]
+        is_request = "header" in field_names and "status" not in field_names
+        is_reply = "header" in field_names and "status" in field_names
+        c.append(f"      make_entry<{name}, {name}PubSubType>(\"{name}\", {str(is_request).lower()}, "
+                 f"{str(is_reply).lower()}),")
+    c.append("  };")
+    c.append("  return types;")
+    c.append("}")
+    c += ["", "}  // namespace stap_interfaces", ""]
+    os.makedirs(out_dir, exist_ok=True)
+    write_if_changed(os.path.join(out_dir, "yaml_codec.hpp"), "\n".join(h))
+    write_if_changed(os.path.join(out_dir, "yaml_codec.cpp"), "\n".join(c))
+
+
+def write_if_changed(path, text):
+    if os.path.exists(path) and open(path).read() == text:
+        return
+    with open(path, "w") as f:
+        f.write(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,109 @@
+# Conventions every STAP package follows. Include through find_package(stap_cmake REQUIRED).
+#
+#   stap_add_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+#       Shared library NAME with include/ as its public header root, exported as <project>::NAME.
+#   stap_add_gtests(SOURCES ... LIBS ... [ENVIRONMENT ...] [TIMEOUT s])
+#       One gtest executable per source file, discovered into CTest.
+#   stap_add_benchmark(NAME SOURCES ... LIBS ...)
+#       A Google Benchmark executable, installed to lib/<project>/ (run by launch_scripts/bench.sh, not by tests).
+#   stap_install_package([DEPENDENCIES pkg ...] [EXTRA_CONFIG text])
+#       Installs headers, exported targets and a <project>Config.cmake that finds DEPENDENCIES.
+
+include_guard(GLOBAL)
+
+option(STAP_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
+option(STAP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # colcon.meta passes Release explicitly; this keeps a bare `cmake` build optimised too.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# Installed executables find the workspace's libraries without sourcing setup.bash.
+set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_LIBDIR lib)
+
+function(_stap_apply_flags target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  if(STAP_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(STAP_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+function(stap_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} SHARED ${ARG_SOURCES})
+  add_library(${PROJECT_NAME}::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  _stap_apply_flags(${name})
+  install(TARGETS ${name} EXPORT ${PROJECT_NAME}Targets
+    LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin
+    INCLUDES DESTINATION include)
+endfunction()
+
+function(stap_add_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  _stap_apply_flags(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+function(stap_add_gtests)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  foreach(source ${ARG_SOURCES})
+    get_filename_component(test_name ${source} NAME_WE)
+    add_executable(${test_name} ${source})
+    target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+    _stap_apply_flags(${test_name})
+    # No XML_OUTPUT_DIR: colcon test-result would count every test twice.
+    gtest_discover_tests(${test_name}
+      DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endforeach()
+endfunction()
+
+function(stap_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  _stap_apply_flags(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION lib/${PROJECT_NAME})
+endfunction()
+
+function(stap_install_package)
+  cmake_parse_arguments(ARG "" "EXTRA_CONFIG" "DEPENDENCIES" ${ARGN})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    install(DIRECTORY include/ DESTINATION include)
+  endif()
+  set(STAP_PACKAGE_DEPENDENCIES ${ARG_DEPENDENCIES})
+  set(STAP_PACKAGE_EXTRA_CONFIG "${ARG_EXTRA_CONFIG}")
+  configure_file(${stap_cmake_DIR}/stap_package_config.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/${PROJECT_NAME}Config.cmake @ONLY)
+  install(EXPORT ${PROJECT_NAME}Targets NAMESPACE ${PROJECT_NAME}:: DESTINATION share/${PROJECT_NAME}/cmake)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${PROJECT_NAME}Config.cmake DESTINATION share/${PROJECT_NAME}/cmake)
+endfunction()

@@ -1,0 +1,202 @@
+#pragma once
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "stap_dds/names.hpp"
+#include "stap_dds/publisher.hpp"
+#include "stap_dds/service_status.hpp"
+
+namespace stap::dds {
+
+/// How a server treats requests that arrive while it is executing one.
+struct ServiceOptions {
+  /// Requests that may wait for the one executing; more are answered UNAVAILABLE.
+  std::size_t queue_capacity = 16;
+  /// Answer FAILED_PRECONDITION ("busy") instead of queueing (e.g. a simulator that runs one primitive at a time).
+  bool reject_while_busy = false;
+  /// Answered requests whose replies are kept, so that a resend is answered again instead of executed twice.
+  std::size_t cached_replies = 32;
+};
+
+/// A DDS service: requests on rq/stap/<name>Request, replies on rr/stap/<name>Reply, correlated by the
+/// request's header {client_id, sequence_number}, which the reply echoes.
+///
+/// Requests execute one at a time on the server's own thread, in arrival order. The handler's reply gets
+/// the status it set (default OK); an exception becomes the status `status_from_current_exception` gives, and
+/// the server keeps serving. A resend of a request that is in flight is ignored (its reply will come); a resend
+/// of one already answered gets the cached reply.
+template <class RequestPubSubType, class ReplyPubSubType>
+class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Request = typename RequestPubSubType::type;
+  using Reply = typename ReplyPubSubType::type;
+  using Handler = std::function<Reply(const Request&)>;
+
+  /// @throws DdsError when the topics, reader or writer cannot be created.
+  ServiceServer(std::shared_ptr<Participant> participant, const std::string& service, Handler handler,
+                ServiceOptions options = {})
+      : participant_(participant),
+        service_(service),
+        handler_(std::move(handler)),
+        options_(options),
+        replies_(participant, reply_topic_name(service), QosPreset::kServices) {
+    auto* topic = participant_->template topic<RequestPubSubType>(request_topic_name(service));
+    worker_ = std::thread([this] { serve(); });
+    reader_ = participant_->subscriber()->create_datareader(topic, reader_qos(QosPreset::kServices), this,
+                                                            eprosima::fastdds::dds::StatusMask::data_available());
+    if (reader_ == nullptr) {
+      stop_worker();
+      throw DdsError("could not create the request reader of service '" + service + "'");
+    }
+  }
+
+  ~ServiceServer() override {
+    // Stop intake first so no listener call races the shutdown of the worker.
+    reader_->set_listener(nullptr);
+    participant_->subscriber()->delete_datareader(reader_);
+    stop_worker();
+  }
+  ServiceServer(const ServiceServer&) = delete;
+  ServiceServer& operator=(const ServiceServer&) = delete;
+
+  const std::string& name() const { return service_; }
+  /// Requests executed so far (resends answered from the cache do not count).
+  uint64_t executed() const { return executed_.load(); }
+  bool busy() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return executing_ || !queue_.empty();
+  }
+
+ private:
+  using Key = std::pair<std::string, uint64_t>;
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    auto request = std::make_unique<Request>();
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(request.get(), &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      admit(std::move(request));
+      request = std::make_unique<Request>();
+    }
+  }
+
+  void admit(std::unique_ptr<Request> request) {
+    const Key key{request->header().client_id(), request->header().sequence_number()};
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (auto cached = answered_.find(key); cached != answered_.end()) {
+      Reply reply = cached->second;
+      lock.unlock();
+      replies_.publish(reply);
+      return;
+    }
+    if (in_flight_.count(key)) return;
+    if (options_.reject_while_busy && (executing_ || !queue_.empty())) {
+      answer_now(key, lock, make_status(stap::msg::STATUS_FAILED_PRECONDITION,
+                                        "'" + service_ + "' is busy executing another request; retry when it is done"));
+      return;
+    }
+    if (queue_.size() >= options_.queue_capacity) {
+      answer_now(key, lock, make_status(stap::msg::STATUS_UNAVAILABLE,
+                                        "'" + service_ + "' has " + std::to_string(queue_.size()) +
+                                            " requests waiting; retry later"));
+      return;
+    }
+    in_flight_.insert(key);
+    queue_.push_back(std::move(request));
+    wake_.notify_one();
+  }
+
+  // Answers without executing (busy, queue full); the answer is cached so a resend gets the same one.
+  void answer_now(const Key& key, std::unique_lock<std::mutex>& lock, const stap::msg::ReplyStatus& status) {
+    Reply reply;
+    reply.header().client_id(key.first);
+    reply.header().sequence_number(key.second);
+    reply.status(status);
+    remember(key, reply);
+    lock.unlock();
+    replies_.publish(reply);
+  }
+
+  void remember(const Key& key, const Reply& reply) {
+    answered_.emplace(key, reply);
+    answer_order_.push_back(key);
+    while (answer_order_.size() > options_.cached_replies) {
+      answered_.erase(answer_order_.front());
+      answer_order_.pop_front();
+    }
+  }
+
+  void serve() {
+    for (;;) {
+      std::unique_ptr<Request> request;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+        if (stopping_) return;
+        request = std::move(queue_.front());
+        queue_.pop_front();
+        executing_ = true;
+      }
+      Reply reply;
+      try {
+        reply = handler_(*request);
+      } catch (...) {
+        reply = Reply();
+        reply.status(status_from_current_exception());
+      }
+      reply.header(request->header());
+      ++executed_;
+      const Key key{request->header().client_id(), request->header().sequence_number()};
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        in_flight_.erase(key);
+        remember(key, reply);
+        executing_ = false;
+      }
+      replies_.publish(reply);
+    }
+  }
+
+  void stop_worker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    if (worker_.joinable()) worker_.join();
+  }
+
+  std::shared_ptr<Participant> participant_;
+  std::string service_;
+  Handler handler_;
+  ServiceOptions options_;
+  Publisher<ReplyPubSubType> replies_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::unique_ptr<Request>> queue_;
+  std::set<Key> in_flight_;
+  std::map<Key, Reply> answered_;
+  std::deque<Key> answer_order_;
+  bool executing_ = false;
+  bool stopping_ = false;
+  std::atomic<uint64_t> executed_{0};
+  std::thread worker_;
+};
+
+}  // namespace stap::dds

@@ -1,0 +1,177 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <future>
+#include <thread>
+
+#include "stap_dds/service_client.hpp"
+#include "stap_dds/service_server.hpp"
+#include "stap_dds/subscription.hpp"
+#include "stap_interfaces/msg/DiagnosticsPubSubTypes.h"
+#include "test_support.hpp"
+
+namespace stap::dds {
+namespace {
+
+using namespace testing;
+using RequestPubSub = stap::msg::EchoRequestPubSubType;
+using ReplyPubSub = stap::msg::EchoReplyPubSubType;
+using Server = ServiceServer<RequestPubSub, ReplyPubSub>;
+using Client = ServiceClient<RequestPubSub, ReplyPubSub>;
+
+// An echo handler that validates like a real component and can be slowed down.
+stap::msg::EchoReply echo(const stap::msg::EchoRequest& request) {
+  if (request.text().empty()) throw ServiceError(stap::msg::STATUS_INVALID_ARGUMENT, "text must not be empty");
+  for (double v : request.values()) {
+    if (!std::isfinite(v)) throw ServiceError(stap::msg::STATUS_INVALID_ARGUMENT, "values must be finite");
+  }
+  if (request.payload().size() > 1024) throw std::invalid_argument("payload over 1024 bytes");
+  if (request.text() == "crash") throw std::runtime_error("handler bug");
+  if (request.delay_s() > 0) std::this_thread::sleep_for(std::chrono::duration<double>(request.delay_s()));
+  stap::msg::EchoReply reply;
+  reply.text(request.text());
+  reply.values(request.values());
+  return reply;
+}
+
+stap::msg::EchoRequest text_request(const std::string& text, double delay = 0) {
+  stap::msg::EchoRequest request;
+  request.text(text);
+  request.delay_s(delay);
+  return request;
+}
+
+TEST(Service, CallGetsItsReply) {
+  auto participant = make_participant(20);
+  Server server(participant, "echo", echo);
+  Client client(participant, "echo");
+  const auto reply = client.call(text_request("hello"));
+  EXPECT_EQ(reply.status().code(), stap::msg::STATUS_OK) << reply.status().message();
+  EXPECT_EQ(reply.text(), "hello");
+  EXPECT_EQ(reply.header().client_id(), client.client_id());
+  EXPECT_EQ(server.executed(), 1u);
+}
+
+TEST(Service, ConcurrentClientsEachGetOnlyTheirOwnReplies) {
+  auto server_participant = make_participant(21, "server");
+  Server server(server_participant, "echo", echo);
+  auto participant_a = make_participant(21, "a");
+  auto participant_b = make_participant(21, "b");
+  Client client_a(participant_a, "echo");
+  Client client_b(participant_b, "echo");
+  auto run = [](Client& client, const std::string& prefix) {
+    int correct = 0;
+    for (int i = 0; i < 20; ++i) {
+      const std::string text = prefix + std::to_string(i);
+      const auto reply = client.call(text_request(text), CallOptions{10s, 1s});
+      correct += reply.status().code() == stap::msg::STATUS_OK && reply.text() == text;
+    }
+    return correct;
+  };
+  auto a1 = std::async(std::launch::async, run, std::ref(client_a), "a1-");
+  auto a2 = std::async(std::launch::async, run, std::ref(client_a), "a2-");
+  auto b = std::async(std::launch::async, run, std::ref(client_b), "b-");
+  EXPECT_EQ(a1.get(), 20);
+  EXPECT_EQ(a2.get(), 20);
+  EXPECT_EQ(b.get(), 20);
+  EXPECT_EQ(server.executed(), 60u);
+}
+
+TEST(Service, CallWithoutServerTimesOut) {
+  auto participant = make_participant(22);
+  Client client(participant, "nobody_home");
+  const auto start = std::chrono::steady_clock::now();
+  const auto reply = client.call(text_request("hello"), CallOptions{500ms, 100ms});
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  EXPECT_EQ(reply.status().code(), stap::msg::STATUS_TIMEOUT);
+  EXPECT_NE(reply.status().message().find("nobody_home"), std::string::npos);
+  EXPECT_GE(elapsed, 450ms);
+  EXPECT_LT(elapsed, 5s);
+}
+
+TEST(Service, RestartedServerServesTheNextCall) {
+  auto client_participant = make_participant(23, "client");
+  Client client(client_participant, "echo");
+  {
+    auto server_participant = make_participant(23, "server1");
+    Server server(server_participant, "echo", echo);
+    EXPECT_EQ(client.call(text_request("first")).text(), "first");
+  }
+  // The first server process is gone; a call now times out quickly, then a new server takes over.
+  EXPECT_EQ(client.call(text_request("between"), CallOptions{300ms, 100ms}).status().code(),
+            stap::msg::STATUS_TIMEOUT);
+  auto server_participant = make_participant(23, "server2");
+  Server server(server_participant, "echo", echo);
+  const auto reply = client.call(text_request("second"), CallOptions{10s, 500ms});
+  EXPECT_EQ(reply.status().code(), stap::msg::STATUS_OK) << reply.status().message();
+  EXPECT_EQ(reply.text(), "second");
+}
+
+TEST(Service, ResentRequestIsExecutedOnce) {
+  auto participant = make_participant(24);
+  Server server(participant, "echo", echo);
+  // A hand-made client: the same header written several times, as a lossy or impatient client would.
+  Publisher<RequestPubSub> requests(participant, request_topic_name("echo"), QosPreset::kServices);
+  Subscription<ReplyPubSub> replies(participant, reply_topic_name("echo"), QosPreset::kServices);
+  ASSERT_TRUE(requests.wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(replies.wait_for_publishers(1, 10s));
+  auto request = text_request("once", 0.3);
+  request.header().client_id("raw-client");
+  request.header().sequence_number(1);
+  ASSERT_TRUE(requests.publish(request));
+  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(requests.publish(request));  // while in flight: ignored
+  ASSERT_TRUE(replies.wait_for_samples(1, 10s));
+  ASSERT_TRUE(requests.publish(request));  // after the answer: answered again from the cache
+  ASSERT_TRUE(replies.wait_for_samples(2, 10s));
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(server.executed(), 1u);
+  EXPECT_EQ(replies.received(), 2u);
+  EXPECT_EQ(replies.latest()->text(), "once");
+}
+
+TEST(Service, MalformedRequestsAreRejectedAndTheServerKeepsServing) {
+  auto participant = make_participant(25);
+  Server server(participant, "echo", echo);
+  Client client(participant, "echo");
+  EXPECT_EQ(client.call(text_request("")).status().code(), stap::msg::STATUS_INVALID_ARGUMENT);
+  auto nan_request = text_request("nan");
+  nan_request.values({1.0, std::nan("")});
+  const auto nan_reply = client.call(nan_request);
+  EXPECT_EQ(nan_reply.status().code(), stap::msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_NE(nan_reply.status().message().find("finite"), std::string::npos);
+  auto big = text_request("big");
+  big.payload(std::vector<uint8_t>(4096, 7));
+  EXPECT_EQ(client.call(big).status().code(), stap::msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_EQ(client.call(text_request("fine")).status().code(), stap::msg::STATUS_OK);
+}
+
+TEST(Service, ThrowingHandlerAnswersInternalAndKeepsServing) {
+  auto participant = make_participant(26);
+  Server server(participant, "echo", echo);
+  Client client(participant, "echo");
+  const auto reply = client.call(text_request("crash"));
+  EXPECT_EQ(reply.status().code(), stap::msg::STATUS_INTERNAL);
+  EXPECT_NE(reply.status().message().find("handler bug"), std::string::npos);
+  EXPECT_EQ(client.call(text_request("after")).text(), "after");
+}
+
+TEST(Service, BusyServerCanRejectInsteadOfQueueing) {
+  auto participant = make_participant(27);
+  ServiceOptions options;
+  options.reject_while_busy = true;
+  Server server(participant, "echo", echo, options);
+  Client slow_client(participant, "echo");
+  Client second_client(participant, "echo");
+  ASSERT_TRUE(second_client.wait_for_server(10s));
+  auto slow = std::async(std::launch::async, [&] { return slow_client.call(text_request("slow", 1.0), {10s, 0ms}); });
+  std::this_thread::sleep_for(300ms);
+  const auto rejected = second_client.call(text_request("second"), {10s, 0ms});
+  EXPECT_EQ(rejected.status().code(), stap::msg::STATUS_FAILED_PRECONDITION);
+  EXPECT_EQ(slow.get().status().code(), stap::msg::STATUS_OK);
+  EXPECT_EQ(server.executed(), 1u);
+}
+
+}  // namespace
+}  // namespace stap::dds
