@@ -33,12 +33,20 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_LIBDIR lib)
 
 function(_stap_apply_flags target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  # -Wno-maybe-uninitialized: GCC 12 reports false positives inside Eigen's fixed-size reductions with AVX-512.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-maybe-uninitialized)
   if(STAP_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(STAP_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(${target} PRIVATE -march=native)
+    # PUBLIC on libraries: Eigen types change their alignment with the instruction set, so code that links a
+    # STAP library must be compiled with the same flag or it crashes. Exported targets carry it to consumers.
+    get_target_property(kind ${target} TYPE)
+    if(kind STREQUAL "SHARED_LIBRARY" OR kind STREQUAL "STATIC_LIBRARY")
+      target_compile_options(${target} PUBLIC -march=native)
+    else()
+      target_compile_options(${target} PRIVATE -march=native)
+    endif()
   endif()
 endfunction()
 

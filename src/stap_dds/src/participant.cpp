@@ -67,7 +67,10 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
     throw DdsError("DDS profile '" + profile + "' not found in '" + file + "'");
   }
   qos.name(name_);
-  participant_ = factory->create_participant(domain_id_, qos, options.listener);
+  // The listener is for discovery only: with DATA_ON_READERS enabled on it, DDS would route every sample there
+  // instead of to the readers' own listeners.
+  participant_ = factory->create_participant(domain_id_, qos, options.listener,
+                                             fdds::StatusMask::all() >> fdds::StatusMask::data_on_readers());
   if (participant_ == nullptr) {
     throw DdsError("could not create a DDS participant on domain " + std::to_string(domain_id_) +
                    " with profile '" + profile + "'");

@@ -29,9 +29,14 @@ std::vector<std::string> registered_component_types();
 }  // namespace stap::dds
 
 /// Registers `Class` (constructible from ComponentOptions) as component type `type_name` ("package::Class").
-#define STAP_REGISTER_COMPONENT(Class, type_name, default_name)                                            \
+/// Use once per class, at namespace scope of the .cpp that defines it.
+#define STAP_REGISTER_COMPONENT(Class, type_name, default_name) \
+  STAP_REGISTER_COMPONENT_IMPL(Class, type_name, default_name, __COUNTER__)
+#define STAP_REGISTER_COMPONENT_IMPL(Class, type_name, default_name, id) \
+  STAP_REGISTER_COMPONENT_IMPL2(Class, type_name, default_name, id)
+#define STAP_REGISTER_COMPONENT_IMPL2(Class, type_name, default_name, id)                                  \
   namespace {                                                                                              \
-  const bool stap_component_registered_##Class = ::stap::dds::register_component_type(                     \
+  const bool stap_component_registered_##id = ::stap::dds::register_component_type(                        \
       {type_name, default_name,                                                                            \
        [](::stap::dds::ComponentOptions options) -> std::unique_ptr<::stap::dds::Component> {              \
          return std::make_unique<Class>(std::move(options));                                              \

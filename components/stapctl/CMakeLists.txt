@@ -1,0 +1,11 @@
+cmake_minimum_required(VERSION 3.16)
+project(stapctl VERSION 0.1.0 LANGUAGES CXX)
+
+# stapctl: list components and topics, echo topics, call services, get/set parameters, change lifecycle states.
+
+find_package(stap_cmake REQUIRED)
+find_package(stap_dds REQUIRED)
+
+stap_add_executable(stapctl
+  SOURCES src/main.cpp src/graph.cpp src/generic_endpoint.cpp
+  LIBS stap_dds::stap_dds)
