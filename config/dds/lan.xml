@@ -10,7 +10,7 @@
     <transport_descriptor>
       <transport_id>stap_shm</transport_id>
       <type>SHM</type>
-      <segment_size>4194304</segment_size>
+      <segment_size>16777216</segment_size>
     </transport_descriptor>
     <transport_descriptor>
       <transport_id>stap_udp_lan</transport_id>

@@ -1,0 +1,17 @@
+cmake_minimum_required(VERSION 3.16)
+project(stap_system_tests NONE)
+
+# System tests: launch component graphs through the user-facing scripts and check what they print.
+# DDS domains 90-99 belong to these tests. The graph comes from the installed workspace (package.xml orders
+# this package after the components it launches).
+
+include(CTest)
+
+if(BUILD_TESTING)
+  set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  add_test(NAME demo_script COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_demo.sh ${ROOT})
+  set_tests_properties(demo_script PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=90")
+  add_test(NAME stapctl_graph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_stapctl.sh ${ROOT})
+  set_tests_properties(stapctl_graph PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=91")
+endif()
+install(FILES package.xml DESTINATION share/${PROJECT_NAME})

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>stap_system_tests</name>
+  <version>0.1.0</version>
+  <description>System tests that launch STAP component graphs and check their output.</description>
+  <maintainer email="dev@stap.invalid">STAP developers</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>stap_cmake</buildtool_depend>
+  <test_depend>stap_dds</test_depend>
+  <test_depend>diagnostics</test_depend>
+  <test_depend>stapctl</test_depend>
+  <export><build_type>cmake</build_type></export>
+</package>
