@@ -19,7 +19,7 @@ PACKAGES=(
   # DDS: Fast DDS 2.9, its IDL compiler (Java) and tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # libraries
-  libeigen3-dev libyaml-cpp-dev libode-dev
+  libeigen3-dev libyaml-cpp-dev libode-dev libopencv-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # network namespaces for the CI test phase (ip, unshare)

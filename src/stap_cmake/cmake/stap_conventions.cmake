@@ -14,9 +14,11 @@ include_guard(GLOBAL)
 option(STAP_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
 option(STAP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
+# The build type when none is given: colcon.meta passes STAP_DEFAULT_BUILD_TYPE=Release, and a bare `cmake`
+# build is Release too. An explicit -DCMAKE_BUILD_TYPE=Debug (e.g. `colcon build --cmake-args ...`) wins.
+set(STAP_DEFAULT_BUILD_TYPE "Release" CACHE STRING "Build type used when CMAKE_BUILD_TYPE is not set")
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  # colcon.meta passes Release explicitly; this keeps a bare `cmake` build optimised too.
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE ${STAP_DEFAULT_BUILD_TYPE} CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -19,8 +19,6 @@ stap::msg::ReplyStatus status_from_current_exception() {
     throw;
   } catch (const ServiceError& e) {
     return make_status(e.code(), e.what());
-  } catch (const stap::NotFoundError& e) {
-    return make_status(stap::msg::STATUS_NOT_FOUND, e.what());
   } catch (const stap::FailedPreconditionError& e) {
     return make_status(stap::msg::STATUS_FAILED_PRECONDITION, e.what());
   } catch (const std::invalid_argument& e) {

@@ -115,7 +115,29 @@ YAML::Node to_yaml(const T& value);
 template <class T>
 void read_value(const YAML::Node& node, T& out, const std::string& path, const FieldSpec& spec);
 
-class YamlReader {
+/// The three ways a serialize() lists a field (plain, with a Range, with Choices), forwarded to the visitor's
+/// `visit(name, value, spec)`.
+template <class Visitor>
+class FieldOverloads {
+ public:
+  template <class T>
+  void field(const char* name, T& value, std::string doc = {}) {
+    self().visit(name, value, FieldSpec{std::move(doc), std::nullopt, std::nullopt});
+  }
+  template <class T>
+  void field(const char* name, T& value, std::string doc, Range range) {
+    self().visit(name, value, FieldSpec{std::move(doc), range, std::nullopt});
+  }
+  template <class T>
+  void field(const char* name, T& value, std::string doc, Choices choices) {
+    self().visit(name, value, FieldSpec{std::move(doc), std::nullopt, std::move(choices)});
+  }
+
+ private:
+  Visitor& self() { return static_cast<Visitor&>(*this); }
+};
+
+class YamlReader : public FieldOverloads<YamlReader> {
  public:
   YamlReader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) {
@@ -123,23 +145,9 @@ class YamlReader {
     }
   }
 
-  template <class T>
-  void field(const char* name, T& value, std::string doc = {}) {
-    visit(name, value, FieldSpec{std::move(doc), std::nullopt, std::nullopt});
-  }
-  template <class T>
-  void field(const char* name, T& value, std::string doc, Range range) {
-    visit(name, value, FieldSpec{std::move(doc), range, std::nullopt});
-  }
-  template <class T>
-  void field(const char* name, T& value, std::string doc, Choices choices) {
-    visit(name, value, FieldSpec{std::move(doc), std::nullopt, std::move(choices)});
-  }
-
   /// Throws for the first key in the node that no field claimed.
   void reject_unknown_keys() const;
 
- private:
   template <class T>
   void visit(const char* name, T& value, const FieldSpec& spec) {
     known_.insert(name);
@@ -149,6 +157,7 @@ class YamlReader {
     read_value(child, value, detail::join_path(path_, name), spec);
   }
 
+ private:
   YAML::Node node_;
   std::string path_;
   std::set<std::string> known_;
@@ -191,28 +200,14 @@ struct FieldDescription {
   std::string constraint;
 };
 
-class DescribingVisitor {
+class DescribingVisitor : public FieldOverloads<DescribingVisitor> {
  public:
   explicit DescribingVisitor(std::string prefix) : prefix_(std::move(prefix)) {}
 
-  template <class T>
-  void field(const char* name, T& value, std::string doc = {}) {
-    add(name, value, FieldSpec{std::move(doc), std::nullopt, std::nullopt});
-  }
-  template <class T>
-  void field(const char* name, T& value, std::string doc, Range range) {
-    add(name, value, FieldSpec{std::move(doc), range, std::nullopt});
-  }
-  template <class T>
-  void field(const char* name, T& value, std::string doc, Choices choices) {
-    add(name, value, FieldSpec{std::move(doc), std::nullopt, std::move(choices)});
-  }
-
   std::vector<FieldDescription> fields;
 
- private:
   template <class T>
-  void add(const char* name, T& value, const FieldSpec& spec) {
+  void visit(const char* name, T& value, const FieldSpec& spec) {
     const std::string key = detail::join_path(prefix_, name);
     if constexpr (detail::is_struct_v<T>) {
       DescribingVisitor nested(key);
@@ -227,6 +222,8 @@ class DescribingVisitor {
       fields.push_back({key, detail::type_name<T>(), out.c_str(), spec.doc, constraint});
     }
   }
+
+ private:
   std::string prefix_;
 };
 

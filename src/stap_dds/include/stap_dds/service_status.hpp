@@ -23,7 +23,8 @@ class ServiceError : public std::runtime_error {
 stap::msg::ReplyStatus make_status(StatusCode code, const std::string& message = "");
 
 /// Maps the exception in flight (call inside a catch block) to a status: ServiceError keeps its code,
-/// stap::NotFoundError → NOT_FOUND, std::invalid_argument → INVALID_ARGUMENT,
+/// std::invalid_argument (stap::NotFoundError included: an unknown name in a request is bad input) →
+/// INVALID_ARGUMENT,
 /// stap::FailedPreconditionError → FAILED_PRECONDITION, anything else → INTERNAL.
 stap::msg::ReplyStatus status_from_current_exception();
 
