@@ -31,6 +31,12 @@ if(BUILD_TESTING)
 endif()
 
 stap_add_benchmark(bench_primitives SOURCES bench/bench_primitives.cpp LIBS stap_sim)
+stap_add_benchmark(bench_transit SOURCES bench/bench_transit.cpp LIBS stap_sim)
 stap_add_executable(stap_sim_heuristic_rates SOURCES bench/heuristic_success_rates.cpp LIBS stap_sim)
+
+# Task specifications (format: config/tasks/README.md), found at run time by stap::sim::load_task.
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../../config/tasks/ DESTINATION share/${PROJECT_NAME}/tasks
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "README.md")
+target_compile_definitions(stap_sim PRIVATE STAP_SIM_SOURCE_TASKS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/tasks")
 
 stap_install_package(DEPENDENCIES stap_core stap_motion Eigen3)

@@ -1,0 +1,33 @@
+#pragma once
+
+// The subcommands of the stap_sim program, one source file each (stap_sim_<name>.cpp). To add one (e.g.
+// `run`, which executes a task's skeleton and renders it): write stap_sim_run.cpp with
+// `int run_command(const std::vector<std::string>& args)`, declare it here, add it to the table below and to
+// the SOURCES of stap_sim in CMakeLists.txt.
+
+#include <string>
+#include <vector>
+
+namespace stap::apps {
+
+/// A subcommand: its arguments are everything after the subcommand name. Returns the exit status
+/// (0 success, 1 failure, 2 bad usage).
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+/// `stap_sim sample`: generate scenes for tasks and report generation and rejection rates.
+int sample_command(const std::vector<std::string>& args);
+
+/// Every subcommand, in the order `stap_sim --help` lists them.
+inline const std::vector<Command>& stap_sim_commands() {
+  static const std::vector<Command> commands{
+      {"sample", "generate scenes for tasks over a seed range; report rates and rejections", &sample_command},
+      // {"run", "execute a task's skeleton in the simulator and render it", &run_command},
+  };
+  return commands;
+}
+
+}  // namespace stap::apps
