@@ -9,5 +9,6 @@
   <test_depend>stap_dds</test_depend>
   <test_depend>diagnostics</test_depend>
   <test_depend>stapctl</test_depend>
+  <test_depend>sim_server</test_depend>
   <export><build_type>cmake</build_type></export>
 </package>

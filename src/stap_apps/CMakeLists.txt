@@ -7,12 +7,12 @@ project(stap_apps VERSION 0.1.0 LANGUAGES CXX)
 find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
 find_package(stap_sim REQUIRED)
+find_package(stap_render REQUIRED)
 
-# stap_sim: `stap_sim sample ...` (scene generation); add `run` as src/stap_sim_run.cpp + one line in
-# src/stap_sim_commands.hpp and src/stap_sim_main.cpp.
+# stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
 stap_add_executable(stap_sim
-  SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/cli.cpp
-  LIBS stap_sim::stap_sim stap_core::stap_core)
+  SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/stap_sim_run.cpp src/cli.cpp
+  LIBS stap_sim::stap_sim stap_render::stap_render stap_core::stap_core)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -27,4 +27,8 @@ if(BUILD_TESTING)
     COMMAND stap_sim sample --task ${CMAKE_CURRENT_SOURCE_DIR}/test/unsatisfiable.yaml --seeds 0:2 --max-attempts 5)
   set_tests_properties(stap_sim_sample_unsatisfiable PROPERTIES
     PASS_REGULAR_EXPRESSION "FAILED: task 'unsatisfiable', seed 0: .*free\\(blue_box\\) in 5 attempts.*1 of 1 tasks had failing seeds")
+  # Hook Reach 1 with heuristic actions renders the initial scene, one PNG per step and the overview.
+  add_test(NAME stap_sim_run_renders_hook_reach
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/run_renders.sh $<TARGET_FILE:stap_sim> ${CMAKE_CURRENT_BINARY_DIR}/run_out)
+  set_tests_properties(stap_sim_run_renders_hook_reach PROPERTIES TIMEOUT 120)
 endif()

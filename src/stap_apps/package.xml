@@ -8,5 +8,6 @@
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
   <depend>stap_sim</depend>
+  <depend>stap_render</depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -1,5 +1,6 @@
 #include "sim_server/conversions.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <set>
 
