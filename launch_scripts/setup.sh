@@ -20,6 +20,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # libraries
   libeigen3-dev libyaml-cpp-dev libode-dev libopencv-dev
+  libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # network namespaces for the CI test phase (ip, unshare)

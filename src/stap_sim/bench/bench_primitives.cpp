@@ -3,8 +3,9 @@
 //
 //   /path/to/install/lib/stap_sim/bench_primitives [--benchmark_filter=...]
 //
-// The argument of each benchmark is the physics rate in Hz: 120 is the default configuration, 240 the
-// paper-era rate (everything else unchanged) for comparison. Each iteration restores one of 32 prepared
+// The arguments of each benchmark are the physics rate in Hz (120 is the default configuration, 240 the
+// paper-era rate, everything else unchanged) and the free-space planner (1: "ompl", the default, transit
+// planning around obstacles; 0: "straight_line", the straight joint-space moves alone) for comparison. Each iteration restores one of 32 prepared
 // snapshots (canonical scene, with the box or hook already in hand where the primitive needs it) and executes
 // the primitive with its pure heuristic action; only restore + execute are timed. Counters: success rate,
 // physics steps and simulated seconds per execution.
@@ -41,9 +42,10 @@ struct Prepared {
 
 enum class Case { kPick, kPlaceRack, kPlaceTable, kPull, kPush };
 
-SimulationConfig config_for(int rate_hz) {
+SimulationConfig config_for(int rate_hz, bool transit_planning) {
   SimulationConfig c;
   c.time_step = 1.0 / rate_hz;
+  c.free_space_planner = transit_planning ? "ompl" : "straight_line";
   return c;
 }
 
@@ -88,8 +90,7 @@ std::vector<Prepared> prepare(Case which, const SimulationConfig& config) {
 }
 
 void run(benchmark::State& state, Case which) {
-  const int rate = static_cast<int>(state.range(0));
-  const SimulationConfig config = config_for(rate);
+  const SimulationConfig config = config_for(static_cast<int>(state.range(0)), state.range(1) != 0);
   const std::vector<Prepared> pool = prepare(which, config);
   if (pool.empty()) {
     state.SkipWithError("no scene could be prepared");
@@ -114,6 +115,7 @@ void run(benchmark::State& state, Case which) {
   state.counters["success"] = static_cast<double>(successes) / static_cast<double>(executions);
   state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(executions);
   state.counters["sim_s"] = simulated / static_cast<double>(executions);
+  state.SetLabel(state.range(1) != 0 ? "ompl" : "straight_line");
 }
 
 void BM_Pick(benchmark::State& s) { run(s, Case::kPick); }
@@ -122,21 +124,21 @@ void BM_PlaceTable(benchmark::State& s) { run(s, Case::kPlaceTable); }
 void BM_Pull(benchmark::State& s) { run(s, Case::kPull); }
 void BM_Push(benchmark::State& s) { run(s, Case::kPush); }
 
-BENCHMARK(BM_Pick)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_PlaceRack)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_PlaceTable)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Pull)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_Push)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Pick)->Args({120, 1})->Args({240, 1})->Args({120, 0})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_PlaceRack)->Args({120, 1})->Args({240, 1})->Args({120, 0})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_PlaceTable)->Args({120, 1})->Args({240, 1})->Args({120, 0})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Pull)->Args({120, 1})->Args({240, 1})->Args({120, 0})->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Push)->Args({120, 1})->Args({240, 1})->Args({120, 0})->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 std::string describe(const SimulationConfig& c) {
   char buffer[512];
   std::string links;
   for (int l : c.collision_links) links += (links.empty() ? "" : ",") + std::to_string(l);
   std::snprintf(buffer, sizeof(buffer),
-                "time_step 1/%.0f s (argument overrides), %d QuickStep iterations, space %s, skip_sleeping_pairs %s, "
+                "time_step 1/%.0f s (argument overrides), free-space planner %s (argument overrides), %d QuickStep iterations, space %s, skip_sleeping_pairs %s, "
                 "settle %.3f m/s & %.2f rad/s for %d steps (timeout %.1f s), arm links {%s} + hand + pads, "
                 "hand %.2f m/s, drag %.2f m/s, joints %.2f rad/s",
-                1.0 / c.time_step, c.solver_iterations, c.space.c_str(), c.skip_sleeping_pairs ? "on" : "off",
+                1.0 / c.time_step, c.free_space_planner.c_str(), c.solver_iterations, c.space.c_str(), c.skip_sleeping_pairs ? "on" : "off",
                 c.settle_linear, c.settle_angular, c.settle_steps, c.settle_timeout, links.c_str(), c.hand_speed,
                 c.drag_speed, c.joint_speed);
   return buffer;

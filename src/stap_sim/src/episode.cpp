@@ -43,6 +43,23 @@ class WorldCollisionQuery final : public CollisionQuery {
     return joint / n;
   }
 
+  std::optional<FreeSpaceScene> scene() const override {
+    FreeSpaceScene scene;
+    scene.objects.reserve(world_.object_count());
+    for (int i = 0; i < world_.object_count(); ++i) {
+      SceneObject object = world_.object(i).spec;
+      object.state.pose = world_.object_pose(i);
+      scene.objects.push_back(std::move(object));
+    }
+    const motion::GripperGeometry& gripper = world_.model().gripper();
+    if (world_.held_object() >= 0) {
+      scene.held_object = world_.object(world_.held_object()).spec.name;
+      scene.held_in_end_effector = gripper.base_in_end_effector() * held_in_hand_;
+    }
+    scene.gripper_opening = gripper.opening_from_travel(0.5 * (pads_[0] + pads_[1]));
+    return scene;
+  }
+
  private:
   World& world_;
   std::array<double, 2> pads_;

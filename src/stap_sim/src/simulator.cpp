@@ -8,6 +8,7 @@
 #include "episode.hpp"
 #include "primitives.hpp"
 #include "stap_sim/action_scaling.hpp"
+#include "stap_sim/transit_free_space_planner.hpp"
 #include "world.hpp"
 
 namespace stap::sim {
@@ -44,7 +45,7 @@ void validate_objects(const std::vector<SceneObject>& objects) {
 struct Simulator::Impl {
   SimulationConfig config;
   motion::PandaModel model;
-  std::shared_ptr<FreeSpacePlanner> planner = std::make_shared<StraightLineJointPlanner>();
+  std::shared_ptr<FreeSpacePlanner> planner;
   std::optional<WorldSnapshot> state;
   std::uint64_t seed = 0;
 
@@ -70,6 +71,14 @@ struct Simulator::Impl {
 Simulator::Simulator(SimulationConfig config) : impl_(std::make_unique<Impl>()) {
   config.validate();
   impl_->config = std::move(config);
+  if (impl_->config.free_space_planner == "ompl") {
+    TransitFreeSpacePlannerOptions options;
+    options.planner.max_checks = impl_->config.transit_max_checks;
+    options.planner.time_limit = impl_->config.transit_time_limit;
+    impl_->planner = std::make_shared<TransitFreeSpacePlanner>(options);
+  } else {
+    impl_->planner = std::make_shared<StraightLineJointPlanner>();
+  }
 }
 
 Simulator::~Simulator() = default;

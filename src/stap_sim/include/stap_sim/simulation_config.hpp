@@ -76,6 +76,12 @@ struct SimulationConfig {
   double ik_orientation_tolerance = 1e-2;
   /// Spacing of collision checks along a free-space path, in end-effector travel [m].
   double path_check_resolution = 0.02;
+  /// Free-space moves between pre-poses: "ompl" plans around obstacles when the straight joint-space line is
+  /// blocked (TransitFreeSpacePlanner); "straight_line" fails the primitive then (StraightLineJointPlanner).
+  std::string free_space_planner = "ompl";
+  /// Budget of one transit query: collision checks (deterministic) and wall time (a safety net) [s].
+  int transit_max_checks = 200000;
+  double transit_time_limit = 5.0;
 
   // ---- contact limits ------------------------------------------------------------------------------------
   /// A robot or held-object contact above this normal force [N] or depth [m] aborts the motion as jammed.
@@ -162,6 +168,10 @@ struct SimulationConfig {
     a.field("ik_orientation_tolerance", ik_orientation_tolerance, "IK orientation tolerance [rad]",
             Range{1e-6, 0.5});
     a.field("path_check_resolution", path_check_resolution, "free-space check spacing [m]", Range{1e-3, 0.5});
+    a.field("free_space_planner", free_space_planner, "free-space moves: plan around obstacles or straight only",
+            Choices{"ompl", "straight_line"});
+    a.field("transit_max_checks", transit_max_checks, "collision checks per transit query", Range{1, 100000000});
+    a.field("transit_time_limit", transit_time_limit, "wall time per transit query [s]", Range{0.001, 600.0});
     a.field("jam_force", jam_force, "jam contact force [N]", Range{0.0, 1e6});
     a.field("jam_depth", jam_depth, "jam penetration depth [m]", Range{0.0, 1.0});
     a.field("guard_force", guard_force, "guarded-descent stop force [N]", Range{0.0, 1e6});

@@ -93,7 +93,8 @@ class Simulator {
   std::uint64_t seed() const;
   void set_seed(std::uint64_t seed);
 
-  /// Replaces the free-space planner (default: StraightLineJointPlanner). Precondition: non-null.
+  /// Replaces the free-space planner (default: per SimulationConfig::free_space_planner, a
+  /// TransitFreeSpacePlanner or a StraightLineJointPlanner). Precondition: non-null.
   void set_free_space_planner(std::shared_ptr<FreeSpacePlanner> planner);
 
  private:
