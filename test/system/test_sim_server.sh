@@ -2,6 +2,9 @@
 # Drives sim_server from stapctl: reset a task, read the world, execute a primitive, reject bad calls without
 # changing the world, and read the latched world_state topic.
 set -euo pipefail
+root="$1"
+# shellcheck source=workspace.sh
+. "$(dirname "$0")/workspace.sh"
 work="$(mktemp -d)"
 cleanup() { kill -INT "$server" 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT

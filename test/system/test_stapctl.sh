@@ -3,6 +3,8 @@
 # rejected value, lifecycle changes, and a call to a component that is gone.
 set -euo pipefail
 root="$1"
+# shellcheck source=workspace.sh
+. "$(dirname "$0")/workspace.sh"
 work="$(mktemp -d)"
 cleanup() { kill -INT "$container" 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT
