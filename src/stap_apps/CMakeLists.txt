@@ -8,11 +8,18 @@ find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
 find_package(stap_sim REQUIRED)
 find_package(stap_render REQUIRED)
+find_package(stap_nn REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
 stap_add_executable(stap_sim
   SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/stap_sim_run.cpp src/cli.cpp
   LIBS stap_sim::stap_sim stap_render::stap_render stap_core::stap_core)
+
+# stap_train: `stap_train skill NAME ...` (SAC for one skill, resumable; installs models/<skill>/).
+stap_add_executable(stap_train
+  SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/progress_bar.cpp src/learning_curves.cpp src/cli.cpp
+  LIBS stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -31,4 +38,10 @@ if(BUILD_TESTING)
   add_test(NAME stap_sim_run_renders_hook_reach
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/run_renders.sh $<TARGET_FILE:stap_sim> ${CMAKE_CURRENT_BINARY_DIR}/run_out)
   set_tests_properties(stap_sim_run_renders_hook_reach PROPERTIES TIMEOUT 120)
+  # stap_train on a tiny configuration: trains, tests, installs; a second run resumes; bad usage fails.
+  add_test(NAME stap_train_skill_tiny
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/train_tiny.sh $<TARGET_FILE:stap_train> ${CMAKE_CURRENT_BINARY_DIR}/train_out)
+  set_tests_properties(stap_train_skill_tiny PROPERTIES TIMEOUT 240)
+  add_test(NAME stap_train_bad_usage COMMAND stap_train skill pick --steps many)
+  set_tests_properties(stap_train_bad_usage PROPERTIES WILL_FAIL TRUE)
 endif()

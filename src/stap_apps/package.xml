@@ -2,12 +2,13 @@
 <package format="3">
   <name>stap_apps</name>
   <version>0.1.0</version>
-  <description>Command-line programs that join the STAP libraries. stap_sim: scene generation for the tasks and training distributions (sample); later run (execute a skeleton with rendering).</description>
+  <description>Command-line programs that join the STAP libraries. stap_sim: scene generation for the tasks and training distributions (sample); run (execute a skeleton with rendering). stap_train: SAC training of the skills (skill).</description>
   <maintainer email="dev@stap.invalid">STAP developers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
   <depend>stap_sim</depend>
   <depend>stap_render</depend>
+  <depend>stap_nn</depend>
   <export><build_type>cmake</build_type></export>
 </package>

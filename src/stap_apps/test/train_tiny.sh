@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# stap_train on a tiny configuration (small networks, a few hundred steps): it trains, tests on held-out
+# episodes, installs the model with its manifest, and a second run of the same command resumes instead of
+# starting over.
+#   train_tiny.sh STAP_TRAIN OUTDIR
+set -euo pipefail
+stap_train=$1
+out=$2
+rm -rf "$out"
+mkdir -p "$out"
+args=(skill pick --out "$out/run" --models "$out/models" --steps 300 --warmup 100 --batch 32 --eval-every 100
+      --eval-episodes 10 --checkpoint-every 100 --test-episodes 20 --threads 1
+      --set "sac.actor_hidden_sizes=[32, 32]" --set "sac.critic_hidden_sizes=[32, 32]" --set sac.log_every=50)
+
+"$stap_train" "${args[@]}" --steps 200 > "$out/first.txt" 2> "$out/first.err"
+grep -q "skill pick: 200 steps, 300 episodes" "$out/first.txt" || { cat "$out/first.txt" "$out/first.err"; exit 1; }
+
+# The same command with more steps continues the run from its last checkpoint.
+"$stap_train" "${args[@]}" > "$out/second.txt" 2> "$out/second.err"
+grep -q "resuming $out/run at step 200" "$out/second.err" || { cat "$out/second.err"; exit 1; }
+grep -q "skill pick: 300 steps, 400 episodes" "$out/second.txt" || { cat "$out/second.txt"; exit 1; }
+grep -q "test (20 held-out episodes): deterministic success" "$out/second.txt" || { cat "$out/second.txt"; exit 1; }
+
+for f in run/checkpoint.safetensors run/train.csv run/eval.csv run/curves.png run/replay.safetensors \
+         models/pick/sac.safetensors models/pick/sac.json models/pick/curves.png models/pick/config.yaml; do
+  [ -s "$out/$f" ] || { echo "missing $f"; exit 1; }
+done
+# The manifest records the held-out figures, the deviations from the reference and the wall time.
+for key in '"planner_like"' '"auroc"' '"ece"' '"deviations_from_reference"' '"wall_seconds"' '"batch_size"'; do
+  grep -q "$key" "$out/models/pick/sac.json" || { echo "manifest lacks $key"; exit 1; }
+done
+# A changed configuration is refused rather than silently mixed into the run.
+if "$stap_train" "${args[@]}" --batch 16 > /dev/null 2> "$out/refused.err"; then
+  echo "a different batch size resumed"; exit 1
+fi
+grep -q "'batch_size' is 32 in the checkpoint, 16 now" "$out/refused.err" || { cat "$out/refused.err"; exit 1; }
+echo "ok"

@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.16)
+project(stap_nn VERSION 0.1.0 LANGUAGES CXX)
+
+# Learning: MLPs, Adam, model files, replay buffers, SAC. Depends on stap_core only (no simulator: it trains
+# against stap_core's SkillEnvironment interface).
+
+find_package(stap_cmake REQUIRED)
+find_package(stap_core REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# The git revision recorded in model manifests (at configure time; "-dirty" when the tree had changes).
+find_package(Git QUIET)
+set(STAP_NN_GIT_REVISION "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    OUTPUT_VARIABLE _rev OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rev_rc ERROR_QUIET)
+  if(_rev_rc EQUAL 0)
+    set(STAP_NN_GIT_REVISION "${_rev}")
+    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+      RESULT_VARIABLE _dirty ERROR_QUIET)
+    if(NOT _dirty EQUAL 0)
+      set(STAP_NN_GIT_REVISION "${STAP_NN_GIT_REVISION}-dirty")
+    endif()
+  endif()
+endif()
+
+file(GLOB STAP_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+stap_add_library(stap_nn
+  SOURCES ${STAP_NN_SOURCES}
+  PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp PROPERTIES
+  COMPILE_DEFINITIONS "STAP_NN_GIT_REVISION=\"${STAP_NN_GIT_REVISION}\"")
+
+include(CTest)
+file(GLOB STAP_NN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
+stap_add_gtests(SOURCES ${STAP_NN_TESTS} LIBS stap_nn TIMEOUT 120)
+if(BUILD_TESTING)
+  foreach(test_source ${STAP_NN_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    # White-box tests may include the internal headers in src/.
+    target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  endforeach()
+endif()
+
+stap_add_benchmark(bench_mlp SOURCES bench/bench_mlp.cpp LIBS stap_nn)
+
+stap_install_package(DEPENDENCIES stap_core Eigen3 Threads)
