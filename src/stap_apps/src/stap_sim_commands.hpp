@@ -7,15 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace stap::apps {
+#include "cli.hpp"
 
-/// A subcommand: its arguments are everything after the subcommand name. Returns the exit status
-/// (0 success, 1 failure, 2 bad usage).
-struct Command {
-  const char* name;
-  const char* summary;
-  int (*run)(const std::vector<std::string>& args);
-};
+namespace stap::apps {
 
 /// `stap_sim sample`: generate scenes for tasks and report generation and rejection rates.
 int sample_command(const std::vector<std::string>& args);

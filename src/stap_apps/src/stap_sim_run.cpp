@@ -142,21 +142,7 @@ int run(const Options& o) {
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
-  try {
-    return run(parse(args));
-  } catch (const UsageError& e) {
-    std::cerr << "stap_sim run: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stap_sim run: " << e.what() << "\n";
-    return 1;
-  }
+  return run_guarded("stap_sim run", kUsage, args, [&] { return run(parse(args)); });
 }
 
 }  // namespace stap::apps

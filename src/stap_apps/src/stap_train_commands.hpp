@@ -6,21 +6,15 @@
 #include <string>
 #include <vector>
 
-namespace stap::apps {
+#include "cli.hpp"
 
-/// A subcommand: its arguments are everything after the subcommand name. Returns the exit status
-/// (0 success, 1 failure, 2 bad usage).
-struct TrainCommand {
-  const char* name;
-  const char* summary;
-  int (*run)(const std::vector<std::string>& args);
-};
+namespace stap::apps {
 
 /// `stap_train skill NAME`: SAC on a skill's training distribution, resumable, writes models/<skill>/.
 int skill_command(const std::vector<std::string>& args);
 
-inline const std::vector<TrainCommand>& stap_train_commands() {
-  static const std::vector<TrainCommand> commands{
+inline const std::vector<Command>& stap_train_commands() {
+  static const std::vector<Command> commands{
       {"skill", "train a skill's policy and Q-functions with SAC (resumable)", &skill_command},
   };
   return commands;

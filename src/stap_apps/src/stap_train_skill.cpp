@@ -302,24 +302,7 @@ int run(const Options& o) {
 }  // namespace
 
 int skill_command(const std::vector<std::string>& args) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
-  try {
-    return run(parse(args));
-  } catch (const UsageError& e) {
-    std::cerr << "stap_train skill: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  } catch (const ConfigError& e) {
-    std::cerr << "stap_train skill: bad configuration: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "stap_train skill: " << e.what() << "\n";
-    return 1;
-  }
+  return run_guarded("stap_train skill", kUsage, args, [&] { return run(parse(args)); });
 }
 
 }  // namespace stap::apps
