@@ -4,6 +4,12 @@
 #   launch_scripts/bench.sh [FILTER]      FILTER: a substring of the benchmark binary names, e.g. service
 #
 # Each binary prints its table and writes bench_results/<name>.json.
+#
+# bench_rollout (launch_scripts/bench.sh rollout) also exports its weights, inputs and log success to
+# bench_results/rollout_check.safetensors and, in the same run, runs the PyTorch peer
+# (../shared/bench/torch_rollout.py, or $STAP_TORCH_ROLLOUT) on them: it checks the agreement and times
+# PyTorch on the same weights. PyTorch (Debian's python3-torch, with OpenBLAS as the system BLAS) is
+# installed here for the benchmark only; it is never a dependency of the project.
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 stap_source_workspace
@@ -12,6 +18,27 @@ filter="${1:-}"
 out="$STAP_ROOT/bench_results"
 mkdir -p "$out"
 export STAP_DOMAIN_ID="${STAP_DOMAIN_ID:-150}"
+
+# Debian's PyTorch uses whichever libblas.so.3 the alternatives system selects; without OpenBLAS that is the
+# reference BLAS, which would make the comparison meaningless.
+ensure_torch() {
+  if /usr/bin/python3 -c 'import torch, numpy' 2>/dev/null && [ -e /usr/lib/x86_64-linux-gnu/openblas-pthread ]; then
+    return 0
+  fi
+  log "installing python3-torch and OpenBLAS for the PyTorch comparison (benchmark only)"
+  apt-get install -y --no-install-recommends python3-torch python3-numpy libopenblas0-pthread >/dev/null
+}
+
+torch_rollout_check() {
+  local check="$1" script="${STAP_TORCH_ROLLOUT:-$STAP_ROOT/../shared/bench/torch_rollout.py}"
+  [ -f "$script" ] || { log "no $script: skipping the PyTorch comparison"; return 0; }
+  ensure_torch || { log "could not install PyTorch: skipping the comparison"; return 0; }
+  log "PyTorch on the same weights ($script)"
+  # Unset only here, so that OpenBLAS picks the processor's own kernels.
+  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 "$script" --weights "$check" --threads 2 \
+    | tee "$out/torch_rollout.txt"
+}
+
 found=0
 for binary in "$STAP_ROOT"/install/*/lib/*/bench_*; do
   [ -x "$binary" ] || continue
@@ -19,7 +46,12 @@ for binary in "$STAP_ROOT"/install/*/lib/*/bench_*; do
   case "$name" in *"$filter"*) ;; *) continue ;; esac
   found=1
   log "$name"
-  "$binary" --benchmark_out="$out/$name.json" --benchmark_out_format=json
+  if [ "$name" = bench_rollout ]; then
+    "$binary" --export "$out/rollout_check.safetensors" --benchmark_out="$out/$name.json" --benchmark_out_format=json
+    torch_rollout_check "$out/rollout_check.safetensors"
+  else
+    "$binary" --benchmark_out="$out/$name.json" --benchmark_out_format=json
+  fi
 done
 [ "$found" -eq 1 ] || die "no benchmark matches '$filter'"
 log "results in $out/"

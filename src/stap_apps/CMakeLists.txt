@@ -18,7 +18,8 @@ stap_add_executable(stap_sim
 
 # stap_train: `stap_train skill NAME ...` (SAC for one skill, resumable; installs models/<skill>/).
 stap_add_executable(stap_train
-  SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/progress_bar.cpp src/learning_curves.cpp src/cli.cpp
+  SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/stap_train_dynamics.cpp src/stap_train_uncertainty.cpp
+    src/progress_bar.cpp src/learning_curves.cpp src/cli.cpp
   LIBS stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
 
 include(CTest)

@@ -44,5 +44,7 @@ if(BUILD_TESTING)
 endif()
 
 stap_add_benchmark(bench_mlp SOURCES bench/bench_mlp.cpp LIBS stap_nn)
+stap_add_benchmark(bench_rollout SOURCES bench/bench_rollout.cpp LIBS stap_nn)
+target_include_directories(bench_rollout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)  # the tests' random skills
 
 stap_install_package(DEPENDENCIES stap_core Eigen3 Threads)
