@@ -185,6 +185,8 @@ TEST(TransitPlanner, IsDeterministicForASeed) {
   const JointVector goal = ik(top_down(0.5, 0.25, 0.25));
   TransitPlannerConfig config;
   config.seed = 42;
+  // A budget no query reaches, even in a Debug build: the paths then depend on the seed alone.
+  config.time_limit = 60.0;
   const auto run = [&](const TransitPlannerConfig& c) {
     CollisionChecker checker(kModel, scene);
     return TransitPlanner(c).plan(checker, start, goal);
