@@ -1,58 +1,17 @@
 // The hot path does not allocate: after a warm-up call, forward and backward of the reference-sized networks
 // (any batch up to the reserved one, with and without the thread pool) make no heap allocation at all. This
-// executable counts allocations by interposing malloc and friends (glibc exports the real ones as __libc_*),
-// which also sees operator new and Eigen's aligned allocations made inside libstap_nn.
+// executable counts allocations with malloc_counter.hpp.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 
 #include "stap_nn/mlp.hpp"
 #include "stap_nn/random.hpp"
 
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* malloc(size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(size_t a, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, size_t a, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  *out = __libc_memalign(a, n);
-  return *out ? 0 : 12;
-}
-void free(void* p) { __libc_free(p); }
-}
+// After every header: its definitions of malloc and friends must follow the system declarations.
+#include "malloc_counter.hpp"
 
 namespace stap::nn {
 namespace {
@@ -85,13 +44,13 @@ TEST(HotPath, ForwardAndBackwardDoNotAllocate) {
         // One warm-up round (lazy statics such as Eigen's cache-size query), then count.
         net.forward(x, ws, p);
         net.backward(g, ws, BackwardOptions{true, true}, p);
-        const long before = g_allocations.load();
+        const long before = stap_test::allocations();
         for (int rep = 0; rep < 3; ++rep) {
           net.forward(x, ws, p);
           net.backward(g, ws, BackwardOptions{true, true}, p);
           net.input_gradient(g, ws, p);
         }
-        EXPECT_EQ(g_allocations.load() - before, 0)
+        EXPECT_EQ(stap_test::allocations() - before, 0)
             << a.to_string() << " batch " << batch << (p ? " with 2 threads" : " inline");
       }
     }
@@ -99,10 +58,10 @@ TEST(HotPath, ForwardAndBackwardDoNotAllocate) {
 }
 
 TEST(HotPath, CounterSeesAllocations) {
-  const long before = g_allocations.load();
+  const long before = stap_test::allocations();
   MatrixF big(512, 512);
   big.setZero();
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(stap_test::allocations() - before, 0);
 }
 
 }  // namespace
