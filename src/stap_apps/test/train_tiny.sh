@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # stap_train on a tiny configuration (small networks, a few hundred steps): it trains, tests on held-out
 # episodes, installs the model with its manifest, and a second run of the same command resumes instead of
-# starting over.
+# starting over. Then the rest of the library on a tiny run with the library's network sizes: the dynamics
+# model, the critic ensemble and its OOD figure in the ensemble manifest (also alone, --evaluate-only).
 #   train_tiny.sh STAP_TRAIN OUTDIR
 set -euo pipefail
 stap_train=$1
@@ -34,4 +35,32 @@ if "$stap_train" "${args[@]}" --batch 16 > /dev/null 2> "$out/refused.err"; then
   echo "a different batch size resumed"; exit 1
 fi
 grep -q "'batch_size' is 32 in the checkpoint, 16 now" "$out/refused.err" || { cat "$out/refused.err"; exit 1; }
+
+# The skill library (nn::SkillLibrary, which the OOD figure loads) expects its 256 x 256 networks.
+lib="$out/lib"
+"$stap_train" skill pick --out "$lib/run" --models "$lib/models" --steps 200 --warmup 100 --batch 32 --eval-every 100 \
+  --eval-episodes 10 --checkpoint-every 100 --test-episodes 10 --threads 1 --quiet > "$lib.skill.txt" 2>&1 \
+  || { cat "$lib.skill.txt"; exit 1; }
+"$stap_train" dynamics pick --replay "$lib/run/replay.safetensors" --out "$lib/run/dynamics" --models "$lib/models" \
+  --steps 100 --threads 1 --quiet > "$lib.dynamics.txt" 2>&1 || { cat "$lib.dynamics.txt"; exit 1; }
+ensemble=(uncertainty pick --method ensemble --replay "$lib/run/replay.safetensors" --out "$lib/run/ensemble"
+          --models "$lib/models" --steps 100 --members 2 --samples 2000 --threads 1 --quiet)
+"$stap_train" "${ensemble[@]}" --ood-episodes 30 > "$lib.ensemble.txt" 2>&1 || { cat "$lib.ensemble.txt"; exit 1; }
+grep -q "ensemble pick: 2 members installed" "$lib.ensemble.txt" || { cat "$lib.ensemble.txt"; exit 1; }
+grep -q "ensemble pick: OOD AUROC .* over 30 scenes, OOD .* over 30 scenes" "$lib.ensemble.txt" \
+  || { cat "$lib.ensemble.txt"; exit 1; }
+manifest="$lib/models/pick/ensemble.json"
+for key in '"ood_auroc"' '"in_distribution_std_median"' '"ood_std_median"' '"in_distribution_episodes": 30' \
+           '"ood_episodes": 30' '"ood_task": "ood_pick"' '"pick a tipped box"'; do
+  grep -q "$key" "$manifest" || { echo "ensemble manifest lacks $key"; cat "$manifest"; exit 1; }
+done
+# --evaluate-only measures the installed ensemble again without touching its weights.
+cp "$lib/models/pick/ensemble.safetensors" "$lib.weights"
+"$stap_train" uncertainty pick --method ensemble --models "$lib/models" --evaluate-only --ood-episodes 20 --quiet \
+  > "$lib.evaluate.txt" 2>&1 || { cat "$lib.evaluate.txt"; exit 1; }
+cmp -s "$lib.weights" "$lib/models/pick/ensemble.safetensors" || { echo "--evaluate-only changed the weights"; exit 1; }
+grep -q '"ood_episodes": 20' "$manifest" || { echo "--evaluate-only did not record its figure"; exit 1; }
+if "$stap_train" uncertainty pick --method scod --evaluate-only > /dev/null 2> "$lib.refused.err"; then
+  echo "--evaluate-only ran with --method scod"; exit 1
+fi
 echo "ok"
