@@ -2,6 +2,7 @@
 # Runs the benchmarks (Google Benchmark, not part of the tests) and writes their results to bench_results/.
 #
 #   launch_scripts/bench.sh [FILTER]      FILTER: a substring of the benchmark binary names, e.g. service
+#                                         (planning: bench_planning, the time of the first full plan)
 #
 # Each binary prints its table and writes bench_results/<name>.json.
 #
@@ -18,6 +19,7 @@ filter="${1:-}"
 out="$STAP_ROOT/bench_results"
 mkdir -p "$out"
 export STAP_DOMAIN_ID="${STAP_DOMAIN_ID:-150}"
+export STAP_MODELS_DIR="${STAP_MODELS_DIR:-$STAP_ROOT/models}"  # bench_planning plans with the shipped library
 
 # Debian's PyTorch uses whichever libblas.so.3 the alternatives system selects; without OpenBLAS that is the
 # reference BLAS, which would make the comparison meaningless.

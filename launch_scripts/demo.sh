@@ -1,12 +1,31 @@
 #!/usr/bin/env bash
-# The demo: launches a small component graph, calls a service through it, prints the answer, shuts down.
+# The demo: launches the planning graph, solves Hook Reach 1 through it, prints the plan with the predicted and
+# the actual outcome of every step, writes PNG frames of the executed plan, and shuts the graph down.
 #
-#   launch_scripts/demo.sh
+#   launch_scripts/demo.sh [--seed N] [--out DIR] [--method M] [--preset P]
 #
-# Graph: echo_server (a standalone process) and relay (inside a stap_container); the call goes
-# stapctl -> relay -> echo_server and back. Uses STAP_DOMAIN_ID (default 0) and the loopback DDS profile.
+# Graph (loopback DDS profile, STAP_DOMAIN_ID, default 0):
+#   sim_server_main --name sim         the ODE cell                               (own process)
+#   skill_server_main --name skills    the shipped models of models/, batched     (own process)
+#   stap_container planner_server::PlannerServer=planner executive::Executive=executive
+#                                      planning through skills/rollout; solve requests (one process, composed)
+# then `stapctl solve hook_reach_1 --seed N --render DIR` calls executive/solve. Frames: DIR (default
+# out/demo) gets hook_reach_1_seed<N>_00.png (the scene), one PNG per executed step and an overview.
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
+
+seed=0
+out="out/demo"
+extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seed) seed="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --method|--preset) extra+=("$1" "$2"); shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) die "unknown option '$1' (--seed N, --out DIR, --method M, --preset P)" ;;
+  esac
+done
 stap_source_workspace
 
 export STAP_DOMAIN_ID="${STAP_DOMAIN_ID:-0}"
@@ -26,21 +45,36 @@ wait_for_line() {  # file pattern seconds
   done
 }
 
-log "starting echo_server (standalone) and relay (in a container) on DDS domain $STAP_DOMAIN_ID"
-echo_server_main --name echo_server >"$work/echo_server.log" 2>&1 &
+cat >"$work/params.yaml" <<YAML
+skills:
+  parameters: {library_directory: "$STAP_ROOT/models"}
+planner:
+  parameters: {skills: skill_server, skill_service: skills}
+executive:
+  parameters: {sim_service: sim, planner_service: planner}
+YAML
+
+started=$SECONDS
+log "starting sim_server, skill_server (standalone) and planner_server + executive (in a container) on DDS domain $STAP_DOMAIN_ID"
+sim_server_main --name sim >"$work/sim.log" 2>&1 &
 pids+=($!)
-stap_container diagnostics::Relay=relay >"$work/container.log" 2>&1 &
+skill_server_main --name skills --params "$work/params.yaml" >"$work/skills.log" 2>&1 &
 pids+=($!)
-wait_for_line "$work/echo_server.log" "active: echo_server" 20
-wait_for_line "$work/container.log" "active: relay" 20
+stap_container planner_server::PlannerServer=planner executive::Executive=executive --params "$work/params.yaml" \
+  >"$work/container.log" 2>&1 &
+pids+=($!)
+wait_for_line "$work/sim.log" "active: sim" 30
+wait_for_line "$work/skills.log" "active: skills" 30
+wait_for_line "$work/container.log" "active: planner executive" 30
 
 log "components in the graph (stapctl list):"
 stapctl list
 
-log "calling relay/echo (stapctl call relay/echo '{text: hello from the demo, values: [1.5, 2.5]}'):"
-stapctl --timeout 10 call relay/echo '{text: hello from the demo, values: [1.5, 2.5]}' | tee "$work/reply.yaml"
-grep -q "served_by: relay -> echo_server" "$work/reply.yaml" || die "the reply did not come through the relay"
-log "result: '$(sed -n 's/^text: //p' "$work/reply.yaml")' answered by $(sed -n 's/^served_by: //p' "$work/reply.yaml")"
+log "solving Hook Reach 1, seed $seed (stapctl solve hook_reach_1 --seed $seed --render $out${extra[*]:+ ${extra[*]}}):"
+stapctl solve hook_reach_1 --seed "$seed" --render "$out" "${extra[@]}" | tee "$work/solve.txt" ||
+  die "the solve request failed"
+grep -q "^task success: " "$work/solve.txt" || die "no executed outcome came back"
+log "result: $(sed -n 's/^task success: \([a-z]*\).*/task success \1/p' "$work/solve.txt"), frames in $out"
 
 log "shutting the graph down (SIGINT)"
 status=0
@@ -49,6 +83,6 @@ for pid in "${pids[@]}"; do
   wait "$pid" || status=$?
 done
 pids=()
-grep -h "shut down cleanly" "$work/echo_server.log" "$work/container.log" | sed 's/^/  /'
+grep -h "shut down cleanly" "$work/sim.log" "$work/skills.log" "$work/container.log" | sed 's/^/  /'
 [ "$status" -eq 0 ] || die "a component exited with status $status"
-log "demo finished"
+log "demo finished in $((SECONDS - started)) s"

@@ -10,5 +10,8 @@
   <test_depend>diagnostics</test_depend>
   <test_depend>stapctl</test_depend>
   <test_depend>sim_server</test_depend>
+  <test_depend>skill_server</test_depend>
+  <test_depend>planner_server</test_depend>
+  <test_depend>executive</test_depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -9,6 +9,7 @@ find_package(stap_core REQUIRED)
 find_package(stap_sim REQUIRED)
 find_package(stap_render REQUIRED)
 find_package(stap_nn REQUIRED)
+find_package(stap_planning REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
@@ -21,6 +22,17 @@ stap_add_executable(stap_train
   SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/stap_train_dynamics.cpp src/stap_train_uncertainty.cpp
     src/progress_bar.cpp src/learning_curves.cpp src/cli.cpp
   LIBS stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
+
+# stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel), `stap_eval report DIR`.
+stap_add_executable(stap_eval
+  SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp
+    src/evaluation_charts.cpp src/progress_bar.cpp src/cli.cpp
+  LIBS stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
+    opencv_imgproc)
+
+# The planning time of the first full plan with the shipped library (launch_scripts/bench.sh planning).
+stap_add_benchmark(bench_planning SOURCES bench/bench_planning.cpp
+  LIBS stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -43,6 +55,11 @@ if(BUILD_TESTING)
   add_test(NAME stap_train_skill_tiny
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/train_tiny.sh $<TARGET_FILE:stap_train> ${CMAKE_CURRENT_BINARY_DIR}/train_out)
   set_tests_properties(stap_train_skill_tiny PROPERTIES TIMEOUT 240)
+  # stap_eval on two instances: rows, report, resume, bad usage.
+  add_test(NAME stap_eval_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_smoke.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_out
+      ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
+  set_tests_properties(stap_eval_smoke PROPERTIES TIMEOUT 300)
   add_test(NAME stap_train_bad_usage COMMAND stap_train skill pick --steps many)
   set_tests_properties(stap_train_bad_usage PROPERTIES WILL_FAIL TRUE)
 endif()

@@ -10,5 +10,6 @@
   <depend>stap_sim</depend>
   <depend>stap_render</depend>
   <depend>stap_nn</depend>
+  <depend>stap_planning</depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -8,12 +8,17 @@
 //   stapctl param set COMPONENT NAME VALUE        set one parameter (VALUE is YAML)
 //   stapctl lifecycle get COMPONENT               print the lifecycle state
 //   stapctl lifecycle set COMPONENT TRANSITION    configure | activate | deactivate | cleanup | shutdown
+//   stapctl solve TASK [--seed N] [--method M] [--preset P] [--budget N] [--no-execute] [--open-loop]
+//                 [--timeout S] [--render DIR] [--executive NAME]
+//                                                 plan (and execute) a task through the executive; prints the
+//                                                 plan and the predicted and actual outcome of every step
 //
 // Options: --timeout SECONDS (discovery and call timeout, default 5), --domain ID (default STAP_DOMAIN_ID).
 // Exit code: 0 on success, 1 when the graph answered with an error status or nothing answered, 2 for usage.
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -28,6 +33,7 @@
 #include "graph.hpp"
 #include "stap_dds/component.hpp"
 #include "stap_dds/names.hpp"
+#include "stap_interfaces/msg/PlannerPubSubTypes.h"
 #include "stap_interfaces/yaml_codec.hpp"
 
 namespace {
@@ -37,6 +43,7 @@ namespace msg = stap::msg;
 
 struct Options {
   std::chrono::milliseconds timeout{5000};
+  bool timeout_given = false;
   int domain_id = -1;
   int count = 0;  // echo: 0 = until interrupted
   std::vector<std::string> words;
@@ -46,7 +53,9 @@ int usage() {
   std::cerr << "usage: stapctl [--timeout S] [--domain ID] COMMAND ...\n"
                "  list | topics | echo TOPIC [--count N] | call SERVICE [YAML]\n"
                "  param get COMPONENT [NAME] | param set COMPONENT NAME VALUE\n"
-               "  lifecycle get COMPONENT | lifecycle set COMPONENT TRANSITION\n";
+               "  lifecycle get COMPONENT | lifecycle set COMPONENT TRANSITION\n"
+               "  solve TASK [--seed N] [--method M] [--preset P] [--budget N] [--no-execute] [--open-loop]\n"
+               "        [--timeout S (per plan)] [--render DIR] [--executive NAME]\n";
   return 2;
 }
 
@@ -60,6 +69,7 @@ Options parse(int argc, char** argv) {
     };
     if (arg == "--timeout") {
       options.timeout = std::chrono::milliseconds(static_cast<int64_t>(std::stod(value()) * 1000));
+      options.timeout_given = true;
     } else if (arg == "--domain") {
       options.domain_id = std::stoi(value());
     } else if (arg == "--count") {
@@ -101,7 +111,11 @@ int list_components(const Options& options) {
     std::cout << "no components on domain " << options.domain_id << "\n";
     return 1;
   }
-  std::cout << std::left << std::setw(20) << "NAME" << std::setw(28) << "TYPE" << std::setw(14) << "STATE"
+  int type_width = 28;  // wide enough for the longest type, e.g. planner_server::PlannerServer
+  for (const auto& [name, status] : components) {
+    type_width = std::max<int>(type_width, static_cast<int>(status["type"].as<std::string>().size()) + 2);
+  }
+  std::cout << std::left << std::setw(20) << "NAME" << std::setw(type_width) << "TYPE" << std::setw(14) << "STATE"
             << std::setw(8) << "PID" << std::setw(10) << "UPTIME" << std::setw(8) << "SERVED" << "SERVICES\n";
   for (const auto& [name, status] : components) {
     std::string state = status["state"].as<std::string>();
@@ -121,7 +135,7 @@ int list_components(const Options& options) {
       }
       services += (services.empty() ? "" : " ") + s;
     }
-    std::cout << std::left << std::setw(20) << name << std::setw(28) << status["type"].as<std::string>()
+    std::cout << std::left << std::setw(20) << name << std::setw(type_width) << status["type"].as<std::string>()
               << std::setw(14) << state << std::setw(8) << status["pid"].as<int>() << std::setw(10) << uptime.str()
               << std::setw(8) << status["requests_served"].as<uint64_t>() << services << "\n";
   }
@@ -311,6 +325,92 @@ int lifecycle(const Options& options) {
   return usage();
 }
 
+std::string action_text(const std::array<double, 4>& a) {
+  char text[96];
+  std::snprintf(text, sizeof text, "[%+.2f, %+.2f, %+.2f, %+.2f]", a[0], a[1], a[2], a[3]);
+  return text;
+}
+
+std::string call_text(const msg::SkillCall& call) {
+  std::string out = call.skill() + "(";
+  for (std::size_t i = 0; i < call.arguments().size(); ++i) out += (i ? ", " : "") + call.arguments()[i];
+  return out + ")";
+}
+
+int solve(const Options& options) {
+  const auto& w = options.words;
+  if (w.size() < 2) return usage();
+  msg::SolveRequest request;
+  request.task(w[1]);
+  std::string executive = "executive";
+  for (std::size_t i = 2; i < w.size(); ++i) {
+    const std::string& arg = w[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= w.size()) throw std::invalid_argument(arg + " needs a value");
+      return w[++i];
+    };
+    if (arg == "--seed") request.seed(std::stoull(value()));
+    else if (arg == "--method") request.method(value());
+    else if (arg == "--preset") request.preset(value());
+    else if (arg == "--budget") request.sample_budget(std::stoll(value()));
+    else if (arg == "--render") request.render_directory(value());
+    else if (arg == "--executive") executive = value();
+    else if (arg == "--no-execute") request.plan_only(true);
+    else if (arg == "--open-loop") request.open_loop(true);
+    else return usage();
+  }
+  // --timeout is the time limit of every plan here; the call waits for all of them and the execution.
+  Options call_options = options;
+  call_options.timeout = std::chrono::milliseconds(600000);
+  if (options.timeout_given) {
+    request.timeout_s(options.timeout.count() / 1000.0);
+    call_options.timeout = options.timeout * 20 + std::chrono::milliseconds(60000);
+  }
+  if (!request.render_directory().empty()) {
+    // The executive writes the frames: give it an absolute path.
+    char cwd[4096];
+    if (request.render_directory()[0] != '/' && getcwd(cwd, sizeof cwd) != nullptr) {
+      request.render_directory(std::string(cwd) + "/" + request.render_directory());
+    }
+  }
+  const auto reply =
+      typed_call<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(call_options, executive + "/solve", request);
+  if (const int code = report(reply.status())) return code;
+  const auto& plan = reply.first_plan();
+  const std::size_t T = plan.plan().size();
+  std::printf("solve %s seed %llu: %s (%s preset), %s\n", reply.task().c_str(),
+              static_cast<unsigned long long>(reply.seed()), reply.method().c_str(), reply.preset().c_str(),
+              !reply.executed() ? "plan only" : request.open_loop() ? "open loop" : "closed loop");
+  std::printf("plan: predicted success %.3f, %s in %.2f s, %lld samples\n", plan.predicted_success(),
+              plan.plan_status().c_str(), plan.planning_time_s(), static_cast<long long>(plan.samples()));
+  for (std::size_t t = 0; t < T; ++t) {
+    std::printf("  %zu/%zu %-24s a=%s  Q=%.3f\n", t + 1, T, call_text(plan.plan()[t]).c_str(),
+                action_text(plan.plan()[t].action()).c_str(), plan.q_mean()[t]);
+  }
+  if (reply.executed()) {
+    std::printf("executed:\n");
+    for (std::size_t t = 0; t < reply.steps().size(); ++t) {
+      const auto& s = reply.steps()[t];
+      const std::string outcome = s.reward() > 0.5 ? "success"
+                                                   : "FAILED (" + s.failure_reason() + ": " + s.failure_message() + ")";
+      std::printf("  %zu/%zu %-24s a=%s  predicted Q=%.3f  actual: %s\n", t + 1, T, call_text(s.call()).c_str(),
+                  action_text(s.call().action()).c_str(), s.predicted_q(), outcome.c_str());
+    }
+    for (std::size_t t = reply.steps().size(); t < T; ++t) {
+      std::printf("  %zu/%zu %-24s not reached\n", t + 1, T, call_text(plan.plan()[t]).c_str());
+    }
+    std::printf("task success: %s (sub-goals %.0f/%zu), predicted success %.3f%s, planning %.2f s, total %.2f s\n",
+                reply.success() ? "yes" : "no", reply.subgoal_completion() * static_cast<double>(T), T,
+                reply.predicted_success(), reply.cancelled() ? ", cancelled" : "", reply.planning_time_s(),
+                reply.total_time_s());
+  }
+  if (!reply.frames().empty()) {
+    std::printf("frames: %zu PNG files, %s ... %s\n", reply.frames().size(), reply.frames().front().c_str(),
+                reply.frames().back().c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -324,6 +424,7 @@ int main(int argc, char** argv) {
     if (command == "call") return call(options);
     if (command == "param") return param(options);
     if (command == "lifecycle") return lifecycle(options);
+    if (command == "solve") return solve(options);
     return usage();
   } catch (const std::exception& e) {
     std::cerr << "stapctl: " << e.what() << "\n";

@@ -1,0 +1,41 @@
+#pragma once
+
+/// A sim_server as the planners' stap::TaskSimulator: snapshot() is `<sim>/get_world_state`, restore() is
+/// `<sim>/set_world_state`, execute() is `<sim>/execute_primitive`; reset() generates a task's scene.
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "stap_core/task_simulator.hpp"
+#include "stap_dds/service_client.hpp"
+#include "stap_interfaces/msg/SimulatorPubSubTypes.h"
+
+namespace executive {
+
+class SimServerTask : public stap::TaskSimulator {
+ public:
+  SimServerTask(std::shared_ptr<stap::dds::Participant> participant, const std::string& service,
+                std::chrono::milliseconds timeout);
+
+  /// `<sim>/reset` to `task` (a name of config/tasks) with `seed`; the generated scene.
+  stap::WorldSnapshot reset(const std::string& task, std::uint64_t seed);
+  /// Errors of all calls: stap::InvalidArgumentError when sim_server answers INVALID_ARGUMENT (an unknown
+  /// task, skill or object, a wrong arity, ...), stap::dds::ServiceError with its code otherwise (TIMEOUT
+  /// when it does not answer).
+  stap::WorldSnapshot snapshot() const override;
+  void restore(const stap::WorldSnapshot& snapshot) override;
+  stap::TaskStepOutcome execute(const stap::SkeletonStep& step, const stap::ActionVector& action) override;
+
+ private:
+  template <class Req, class Rep>
+  using Client = stap::dds::ServiceClient<Req, Rep>;
+  std::string service_;
+  stap::dds::CallOptions options_;
+  Client<stap::msg::ResetRequestPubSubType, stap::msg::ResetReplyPubSubType> reset_;
+  mutable Client<stap::msg::GetStateRequestPubSubType, stap::msg::GetStateReplyPubSubType> get_;
+  Client<stap::msg::SetStateRequestPubSubType, stap::msg::SetStateReplyPubSubType> set_;
+  Client<stap::msg::ExecutePrimitiveRequestPubSubType, stap::msg::ExecutePrimitiveReplyPubSubType> execute_;
+};
+
+}  // namespace executive

@@ -1,0 +1,61 @@
+#include "executive/sim_server_task.hpp"
+
+#include "planner_server/conversions.hpp"
+#include "sim_server/conversions.hpp"
+#include "stap_core/errors.hpp"
+#include "stap_dds/service_status.hpp"
+
+namespace executive {
+
+namespace msg = stap::msg;
+
+namespace {
+
+template <class Reply>
+Reply checked(Reply reply, const std::string& service) {
+  planner_server::throw_unless_ok(reply.status(), service);
+  return reply;
+}
+
+}  // namespace
+
+SimServerTask::SimServerTask(std::shared_ptr<stap::dds::Participant> participant, const std::string& service,
+                             std::chrono::milliseconds timeout)
+    : service_(service),
+      options_{timeout, std::chrono::milliseconds(1000)},
+      reset_(participant, service + "/reset"),
+      get_(participant, service + "/get_world_state"),
+      set_(participant, service + "/set_world_state"),
+      execute_(participant, service + "/execute_primitive") {}
+
+stap::WorldSnapshot SimServerTask::reset(const std::string& task, std::uint64_t seed) {
+  msg::ResetRequest request;
+  request.task(task);
+  request.seed(seed);
+  return sim_server::from_message(checked(reset_.call(request, options_), service_ + "/reset").snapshot());
+}
+
+stap::WorldSnapshot SimServerTask::snapshot() const {
+  return sim_server::from_message(
+      checked(get_.call(msg::GetStateRequest(), options_), service_ + "/get_world_state").snapshot());
+}
+
+void SimServerTask::restore(const stap::WorldSnapshot& snapshot) {
+  msg::SetStateRequest request;
+  request.snapshot(sim_server::to_message(snapshot));
+  checked(set_.call(request, options_), service_ + "/set_world_state");
+}
+
+stap::TaskStepOutcome SimServerTask::execute(const stap::SkeletonStep& step, const stap::ActionVector& action) {
+  msg::ExecutePrimitiveRequest request;
+  request.call(planner_server::to_message(step, action));
+  const auto reply = checked(execute_.call(request, options_), service_ + "/execute_primitive");
+  stap::TaskStepOutcome outcome;
+  outcome.reward = reply.reward();
+  outcome.failure_reason = reply.failure_reason();
+  outcome.failure_message = reply.failure_message();
+  outcome.state = sim_server::from_message(reply.snapshot());
+  return outcome;
+}
+
+}  // namespace executive

@@ -1,0 +1,261 @@
+// `stap_eval run`: evaluates planners on tasks, episode by episode, over worker processes; resumable (rows
+// already in DIR/episodes*.csv are skipped); ends with the report (stap_eval_report.cpp).
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "cli.hpp"
+#include "evaluation.hpp"
+#include "progress_bar.hpp"
+#include "stap_eval_commands.hpp"
+#include "stap_eval_report.hpp"
+
+namespace stap::apps {
+namespace {
+
+constexpr const char* kUsage = R"(usage: stap_eval run --out DIR [options]
+
+Runs every (instance, task, method) episode not yet in DIR: generates the task's scene for the instance,
+plans with the method (closed loop; the oracle open loop), executes in the simulator, appends one row to
+DIR/episodes.w<worker>.csv. Interrupt and re-run the same command to resume. Ends with `stap_eval report DIR`.
+
+options:
+  --out DIR            evaluation directory (created)
+  --tasks LIST         comma-separated task names, or "all" (default: the nine evaluation tasks)
+  --methods LIST       comma-separated methods (default: policy_cem); known: policy_cem, policy_shooting,
+                       random_cem, random_shooting, greedy, oracle, scod_policy_cem, lcb_policy_cem
+  --instances N        instances per task and method (default 100, as the reference)
+  --first-instance K   first instance (default 0); instance i uses scene seed i
+  --preset NAME        planner preset: cpu (default) or paper, or a .yaml file
+  --models DIR         skill library (default: $STAP_MODELS_DIR, else models)
+  --workers N          worker processes (default 2)
+  --threads N          rollout threads per worker (default 1)
+  --tasks-dir DIR      where the task files are
+  --command TEXT       the command summary.md names (default: this command line)
+  --quiet              no progress bar
+)";
+
+const std::vector<std::string> kEvaluationTasks{
+    "hook_reach_1",          "hook_reach_2",          "hook_reach_3",          "constrained_packing_1",
+    "constrained_packing_2", "constrained_packing_3", "rearrangement_push_1", "rearrangement_push_2",
+    "rearrangement_push_3"};
+
+struct Options {
+  std::string out;
+  std::vector<std::string> tasks = kEvaluationTasks;
+  std::vector<std::string> methods{"policy_cem"};
+  int instances = 100;
+  int first_instance = 0;
+  std::string preset = "cpu";
+  std::string models = std::getenv("STAP_MODELS_DIR") != nullptr ? std::getenv("STAP_MODELS_DIR") : "models";
+  int workers = 2;
+  int threads = 1;
+  std::string tasks_dir;
+  std::string command;
+  bool quiet = false;
+};
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  if (out.empty()) throw UsageError("empty list '" + text + "'");
+  return out;
+}
+
+Options parse(const std::vector<std::string>& args) {
+  Options o;
+  std::string line = "stap_eval run";
+  for (const std::string& a : args) line += " " + a;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--out") o.out = option_value(args, i);
+    else if (a == "--tasks") {
+      const std::string v = option_value(args, i);
+      o.tasks = v == "all" ? kEvaluationTasks : split_list(v);
+    } else if (a == "--methods") o.methods = split_list(option_value(args, i));
+    else if (a == "--instances") o.instances = static_cast<int>(parse_count(a, option_value(args, i)));
+    else if (a == "--first-instance") o.first_instance = static_cast<int>(parse_count(a, option_value(args, i)));
+    else if (a == "--preset") o.preset = option_value(args, i);
+    else if (a == "--models") o.models = option_value(args, i);
+    else if (a == "--workers") o.workers = static_cast<int>(parse_count(a, option_value(args, i)));
+    else if (a == "--threads") o.threads = static_cast<int>(parse_count(a, option_value(args, i)));
+    else if (a == "--tasks-dir") o.tasks_dir = option_value(args, i);
+    else if (a == "--command") o.command = option_value(args, i);
+    else if (a == "--quiet") o.quiet = true;
+    else throw UsageError("unknown option '" + a + "'");
+  }
+  if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (o.workers < 1 || o.workers > 64) throw UsageError("--workers must be 1..64");
+  if (o.threads < 1 || o.threads > 64) throw UsageError("--threads must be 1..64");
+  if (o.instances < 1) throw UsageError("--instances must be ≥ 1");
+  const auto& known = planning::planner_methods();
+  for (const std::string& m : o.methods) {
+    if (std::find(known.begin(), known.end(), m) == known.end()) throw UsageError("unknown method '" + m + "'");
+  }
+  if (o.command.empty()) o.command = line;
+  return o;
+}
+
+using Key = std::tuple<std::string, std::string, int>;
+
+struct Item {
+  std::string task;
+  std::string method;
+  int instance;
+};
+
+// Reads the next item index from the shared queue pipe; false at its end. Reads of 4 bytes from a pipe are
+// atomic, so every index goes to exactly one worker, whichever is free first.
+bool next_item(int queue, std::uint32_t& index) {
+  return read(queue, &index, sizeof(index)) == static_cast<ssize_t>(sizeof(index));
+}
+
+// One worker process: runs the items it takes from the queue and appends their rows to its own file.
+int run_worker(const Options& o, const std::vector<Item>& items, int worker, int queue,
+               const std::map<std::string, sim::TaskSpec>& tasks) {
+  nn::SkillLibraryOptions library_options;
+  planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
+  for (const std::string& m : o.methods) {
+    if (planning::method_needs_uncertainty(m, preset)) library_options.uncertainty = nn::LibraryUncertainty::kEnsemble;
+  }
+  const std::unique_ptr<nn::SkillLibrary> library = nn::SkillLibrary::load(o.models, library_options);
+  nn::ThreadPool pool(o.threads);
+  EvaluationContext context{library.get(), preset, &pool};
+  std::map<std::string, sim::SceneGenerator> generators;
+  const std::string path = (std::filesystem::path(o.out) / ("episodes.w" + std::to_string(worker) + ".csv")).string();
+  const bool fresh = !std::filesystem::exists(path);
+  std::ofstream out(path, std::ios::app);
+  if (fresh) out << episode_csv_header() << '\n' << std::flush;
+  std::uint32_t index = 0;
+  while (next_item(queue, index)) {
+    const Item& item = items.at(index);
+    auto g = generators.find(item.task);
+    if (g == generators.end()) g = generators.emplace(item.task, sim::SceneGenerator(tasks.at(item.task))).first;
+    try {
+      out << to_csv_row(run_episode(g->second, item.method, item.instance, context)) << '\n' << std::flush;
+    } catch (const sim::SceneGenerationError& e) {
+      std::cerr << "worker " << worker << ": " << item.task << " instance " << item.instance << ": " << e.what() << "\n";
+    }
+  }
+  return 0;
+}
+
+long count_rows(const std::string& directory) {
+  long rows = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("episodes", 0) != 0 || entry.path().extension() != ".csv") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) rows += (!line.empty() && line.rfind("task,", 0) != 0) ? 1 : 0;
+  }
+  return rows;
+}
+
+}  // namespace
+
+int eval_run_command(const std::vector<std::string>& args) {
+  return run_guarded("stap_eval run", kUsage, args, [&] {
+    const Options o = parse(args);
+    std::filesystem::create_directories(o.out);
+    // Everything that can be refused is checked here, before any worker starts.
+    std::map<std::string, sim::TaskSpec> tasks;
+    for (const std::string& t : o.tasks) tasks.emplace(t, sim::load_task(t, o.tasks_dir));
+    const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
+    nn::SkillLibrary::load(o.models);
+    {
+      std::ofstream(std::filesystem::path(o.out) / "command.txt") << o.command << '\n';
+    }
+
+    std::set<Key> done;
+    for (const EpisodeRecord& r : read_evaluation_directory(o.out)) done.insert({r.task, r.method, r.instance});
+    std::vector<Item> items;  // instance-major: an interrupted run has every (task, method) equally far along
+    for (int i = o.first_instance; i < o.first_instance + o.instances; ++i) {
+      for (const std::string& t : o.tasks) {
+        for (const std::string& m : o.methods) {
+          if (!done.count({t, m, i})) items.push_back({t, m, i});
+        }
+      }
+    }
+    const long total = static_cast<long>(items.size());
+    std::cout << "stap_eval: " << total << " episodes to run (" << done.size() << " already in " << o.out << "), "
+              << o.workers << " workers, preset " << preset.name << "\n"
+              << std::flush;
+    const long before = count_rows(o.out);
+    int queue[2];
+    if (pipe(queue) != 0) throw std::runtime_error("pipe failed");
+    std::vector<pid_t> children;
+    for (int w = 0; w < o.workers && total > 0; ++w) {
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("fork failed");
+      if (pid == 0) {
+        close(queue[1]);
+        int status = 1;
+        try {
+          status = run_worker(o, items, w, queue[0], tasks);
+        } catch (const std::exception& e) {
+          std::cerr << "worker " << w << ": " << e.what() << "\n";
+        }
+        std::fflush(nullptr);
+        _exit(status);
+      }
+      children.push_back(pid);
+    }
+    close(queue[0]);
+    std::signal(SIGPIPE, SIG_IGN);  // workers that all died must not kill the feeder: it sees EPIPE and stops
+    // The queue: every item index once, then end-of-file (a thread, since a full pipe blocks until workers read).
+    std::thread feeder([&] {
+      for (std::uint32_t i = 0; i < items.size(); ++i) {
+        if (write(queue[1], &i, sizeof(i)) != static_cast<ssize_t>(sizeof(i))) break;
+      }
+      close(queue[1]);
+    });
+    ProgressBar bar;
+    const auto started = std::chrono::steady_clock::now();
+    int failures = 0;
+    while (!children.empty()) {
+      for (auto it = children.begin(); it != children.end();) {
+        int status = 0;
+        if (waitpid(*it, &status, WNOHANG) == *it) {
+          failures += (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? 0 : 1;
+          it = children.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      if (!o.quiet) {
+        const long finished = count_rows(o.out) - before;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", children.empty());
+      }
+      if (!children.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    feeder.join();
+    if (!o.quiet) bar.finish();
+    write_evaluation_report(o.out, o.command);
+    if (failures > 0) {
+      std::cerr << failures << " worker(s) failed; re-run the same command to resume\n";
+      return 1;
+    }
+    return 0;
+  });
+}
+
+}  // namespace stap::apps
