@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <atomic>
 #include <cmath>
 
@@ -231,7 +233,10 @@ TEST(TransitPlanner, EveryNamedPlannerSolvesTheWall) {
     TransitPlannerConfig config;
     config.planner = name;
     CollisionChecker checker(kModel, scene);
-    const TransitResult r = TransitPlanner(config).plan(checker, start, goal, TerminationCondition::after(20.0));
+    // A collision-check budget, not wall time: the same cut-off in Release and Debug builds (RRT, the
+    // slowest, needs about 490k checks for this query).
+    const TransitResult r =
+        TransitPlanner(config).plan(checker, start, goal, TerminationCondition().max_checks(2000000));
     EXPECT_EQ(r.planner, name);
     expect_clear_path(r, scene);
   }
