@@ -41,6 +41,27 @@ torch_rollout_check() {
     | tee "$out/torch_rollout.txt"
 }
 
+# The first full plan through DDS: planner_server with its rollouts through skill_server (the demo's graph),
+# `stapctl solve TASK --seed S --no-execute` for 8 seeds of a 4-step and an 8-step task; prints the median and
+# p90 of the planning time the planner reports and writes bench_results/planning_dds.txt.
+bench_planning_dds() {
+  . "$STAP_ROOT/launch_scripts/planning_graph.sh"
+  local work task seed
+  work="$(mktemp -d)"
+  trap 'planning_graph_kill; rm -rf "$work"' EXIT
+  planning_graph_start "$work"
+  : >"$out/planning_dds.txt"
+  for task in hook_reach_1 constrained_packing_3; do
+    for seed in 0 1 2 3 4 5 6 7; do
+      stapctl solve "$task" --seed "$seed" --no-execute | sed -n 's/^plan: .* solved in \([0-9.]*\) s.*/\1/p'
+    done | sort -g | awk -v task="$task" '{ t[NR] = $1 } END {
+        printf "%s through skill_server: first plan median %.2f s, p90 %.2f s (%d plans)\n", task,
+               (t[int((NR + 1) / 2)] + t[int(NR / 2) + 1]) / 2, t[int(0.9 * (NR - 1)) + 1], NR }' \
+      | tee -a "$out/planning_dds.txt"
+  done
+  planning_graph_stop >/dev/null
+}
+
 found=0
 for binary in "$STAP_ROOT"/install/*/lib/*/bench_*; do
   [ -x "$binary" ] || continue
@@ -55,5 +76,6 @@ for binary in "$STAP_ROOT"/install/*/lib/*/bench_*; do
     "$binary" --benchmark_out="$out/$name.json" --benchmark_out_format=json
   fi
 done
+case planning_dds in *"$filter"*) found=1; log "planning_dds"; bench_planning_dds ;; esac
 [ "$found" -eq 1 ] || die "no benchmark matches '$filter'"
 log "results in $out/"

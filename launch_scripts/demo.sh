@@ -28,44 +28,15 @@ while [ $# -gt 0 ]; do
 done
 stap_source_workspace
 
+. "$(dirname "$0")/planning_graph.sh"
+
 export STAP_DOMAIN_ID="${STAP_DOMAIN_ID:-0}"
 work="$(mktemp -d)"
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-wait_for_line() {  # file pattern seconds
-  local deadline=$((SECONDS + $3))
-  until grep -q "$2" "$1" 2>/dev/null; do
-    [ "$SECONDS" -lt "$deadline" ] || { cat "$1" >&2; die "timed out waiting for '$2' in $1"; }
-    sleep 0.1
-  done
-}
-
-cat >"$work/params.yaml" <<YAML
-skills:
-  parameters: {library_directory: "$STAP_ROOT/models"}
-planner:
-  parameters: {skills: skill_server, skill_service: skills}
-executive:
-  parameters: {sim_service: sim, planner_service: planner}
-YAML
+trap 'planning_graph_kill; rm -rf "$work"' EXIT
 
 started=$SECONDS
 log "starting sim_server, skill_server (standalone) and planner_server + executive (in a container) on DDS domain $STAP_DOMAIN_ID"
-sim_server_main --name sim >"$work/sim.log" 2>&1 &
-pids+=($!)
-skill_server_main --name skills --params "$work/params.yaml" >"$work/skills.log" 2>&1 &
-pids+=($!)
-stap_container planner_server::PlannerServer=planner executive::Executive=executive --params "$work/params.yaml" \
-  >"$work/container.log" 2>&1 &
-pids+=($!)
-wait_for_line "$work/sim.log" "active: sim" 30
-wait_for_line "$work/skills.log" "active: skills" 30
-wait_for_line "$work/container.log" "active: planner executive" 30
+planning_graph_start "$work"
 
 log "components in the graph (stapctl list):"
 stapctl list
@@ -78,11 +49,6 @@ log "result: $(sed -n 's/^task success: \([a-z]*\).*/task success \1/p' "$work/s
 
 log "shutting the graph down (SIGINT)"
 status=0
-for pid in "${pids[@]}"; do
-  kill -INT "$pid"
-  wait "$pid" || status=$?
-done
-pids=()
-grep -h "shut down cleanly" "$work/sim.log" "$work/skills.log" "$work/container.log" | sed 's/^/  /'
+planning_graph_stop || status=$?
 [ "$status" -eq 0 ] || die "a component exited with status $status"
 log "demo finished in $((SECONDS - started)) s"
