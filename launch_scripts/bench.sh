@@ -46,10 +46,10 @@ torch_rollout_check() {
 # p90 of the planning time the planner reports and writes bench_results/planning_dds.txt.
 bench_planning_dds() {
   . "$STAP_ROOT/launch_scripts/planning_graph.sh"
-  local work task seed
-  work="$(mktemp -d)"
-  trap 'planning_graph_kill; rm -rf "$work"' EXIT
-  planning_graph_start "$work"
+  local task seed
+  bench_work="$(mktemp -d)"
+  trap 'planning_graph_kill; rm -rf "$bench_work"' EXIT
+  planning_graph_start "$bench_work"
   : >"$out/planning_dds.txt"
   for task in hook_reach_1 constrained_packing_3; do
     for seed in 0 1 2 3 4 5 6 7; do

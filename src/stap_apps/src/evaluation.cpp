@@ -174,6 +174,10 @@ std::vector<SummaryRow> summarize(const std::vector<EpisodeRecord>& records) {
     if (std::find(tasks.begin(), tasks.end(), r.task) == tasks.end()) tasks.push_back(r.task);
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
   }
+  // Methods in the order of the reference's figures (planner_methods()), whatever order they ran in.
+  const std::vector<std::string>& known = planning::planner_methods();
+  const auto rank = [&](const std::string& m) { return std::find(known.begin(), known.end(), m) - known.begin(); };
+  std::stable_sort(methods.begin(), methods.end(), [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
   std::vector<SummaryRow> rows;
   for (const std::string& task : tasks) {
     for (const std::string& method : methods) {

@@ -72,7 +72,7 @@ struct SummaryRow {
   std::map<std::string, int> failures;
 };
 
-/// Groups `records` by (task, method) in the order tasks and methods first appear.
+/// Groups `records` by (task, method): tasks in the order they first appear, methods in planner_methods() order.
 std::vector<SummaryRow> summarize(const std::vector<EpisodeRecord>& records);
 
 /// 95 % Wilson score interval of `successes` out of `n` (n > 0).
