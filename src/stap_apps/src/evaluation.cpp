@@ -20,7 +20,7 @@ namespace {
 const std::vector<std::string> kColumns{"task", "method", "instance", "seed", "skeleton_length", "success",
                                         "subgoal_completion", "predicted_success", "first_plan_predicted_success",
                                         "first_plan_time_s", "first_plan_status", "steps_executed", "failed_step",
-                                        "failure_reason", "rewards", "wall_time_s"};
+                                        "failure_reason", "rewards", "wall_time_s", "failure_message"};
 
 std::vector<std::string> split(const std::string& line, char separator) {
   std::vector<std::string> out;
@@ -60,7 +60,7 @@ std::string to_csv_row(const EpisodeRecord& r) {
     << (r.success ? 1 : 0) << ',' << fixed(r.subgoal_completion) << ',' << fixed(r.predicted_success) << ','
     << fixed(r.first_plan_predicted_success) << ',' << fixed(r.first_plan_time_s) << ',' << r.first_plan_status << ','
     << r.steps_executed << ',' << r.failed_step << ',' << r.failure_reason << ',' << r.rewards << ','
-    << fixed(r.wall_time_s, 3);
+    << fixed(r.wall_time_s, 3) << ',' << r.failure_message;
   return o.str();
 }
 
@@ -72,7 +72,8 @@ std::vector<EpisodeRecord> read_episode_csv(const std::string& path) {
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line.rfind("task,", 0) == 0) continue;
-    const std::vector<std::string> f = split(line, ',');
+    std::vector<std::string> f = split(line, ',');
+    if (f.size() == kColumns.size() - 1) f.emplace_back();  // the layout before failure_message
     if (f.size() != kColumns.size()) {
       // A worker killed mid-write leaves at most a truncated last line: skip it (it is re-run).
       if (in.peek() == EOF) break;
@@ -97,6 +98,7 @@ std::vector<EpisodeRecord> read_episode_csv(const std::string& path) {
       r.failure_reason = f[13];
       r.rewards = f[14];
       r.wall_time_s = std::stod(f[15]);
+      r.failure_message = f[16];
       out.push_back(std::move(r));
     } catch (const std::logic_error&) {
       throw std::runtime_error(path + ":" + std::to_string(number) + ": malformed number in '" + line + "'");
@@ -151,6 +153,9 @@ EpisodeRecord run_episode(sim::SceneGenerator& generator, const std::string& met
   if (!episode.steps.empty() && episode.steps.back().reward < 0.5) {
     record.failed_step = record.steps_executed - 1;
     record.failure_reason = episode.steps.back().failure_reason;
+    record.failure_message = episode.steps.back().failure_message;
+    std::replace(record.failure_message.begin(), record.failure_message.end(), ',', ';');
+    std::replace(record.failure_message.begin(), record.failure_message.end(), '\n', ' ');
   } else if (!record.success) {
     record.failed_step = record.steps_executed;
     record.failure_reason = "planning_failed";

@@ -34,9 +34,11 @@ struct EpisodeRecord {
   std::string failure_reason;         ///< of the failed step ("" when none; "planning_failed" if no plan)
   std::string rewards;                ///< "1 1 0"
   double wall_time_s = 0.0;
+  std::string failure_message;        ///< the failed step's message, commas replaced by semicolons
 };
 
-/// CSV header and row (no field contains a comma: reasons are enum names).
+/// CSV header and row (no field contains a comma: reasons are enum names, messages have theirs replaced).
+/// Rows of the earlier 16-column layout (without failure_message) are read too.
 std::string episode_csv_header();
 std::string to_csv_row(const EpisodeRecord& r);
 /// Reads every row of `path` (a missing file gives none). @throws std::runtime_error for a malformed row.

@@ -208,6 +208,7 @@ bool Episode::check_step(const MotionChecks& checks, const std::string& what, bo
     return c.by_held ? name(held) : std::string("hand (") + c.robot_part->name + ")";
   };
   for (const ContactRecord& c : world_.contacts()) {
+    if (!c.by_held && c.object == checks.releasing) continue;
     const double force = c.force();
     if (c.depth > config_.jam_depth || force > config_.jam_force) {
       return fail(FailureReason::kJammed,
@@ -349,6 +350,8 @@ bool Episode::grasp_object(int object) {
 }
 
 bool Episode::release() {
+  MotionChecks checks;
+  checks.releasing = world_.held_object();
   world_.detach();
   const motion::GripperGeometry& g = model_.gripper();
   const double open = g.travel_from_opening(kGripperOpenOpening);
@@ -360,7 +363,7 @@ bool Episode::release() {
     world_.step();
     pad_travel_ = next;
     bool ignored = false;
-    if (!check_step(MotionChecks{}, "release", &ignored)) return false;
+    if (!check_step(checks, "release", &ignored)) return false;
   }
   world_.hold_robot(world_.robot_frame(joints_, pad_travel_));
   return true;

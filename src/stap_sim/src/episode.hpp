@@ -21,6 +21,9 @@ struct MotionChecks {
   std::vector<bool> collision_watch;
   /// Stop (without failing) once the held object presses on anything with more than guard_force.
   bool guard_held = false;
+  /// The object the fingers are opening away from (−1: none). While held it is attached to the hand, so the
+  /// pads may sit inside its surface; that overlap is the grip being let go, never a jam.
+  int releasing = -1;
 };
 
 class Episode {
