@@ -119,16 +119,25 @@ msg::SolveReply Executive::solve(const msg::SolveRequest& request) {
   planner_options.sample_budget = request.sample_budget();
   planner_options.timeout_s = request.timeout_s() > 0 ? request.timeout_s() : config.plan_timeout_s;
   std::vector<stap::SkeletonStep> skeleton = planner_server::skeleton_from_message(request.skeleton(), "skeleton");
-  if (!request.task().empty()) {
-    const stap::sim::TaskSpec task = stap::sim::load_task(request.task(), config.tasks_dir);
-    if (skeleton.empty()) skeleton = task_skeleton(task, request.seed());
-  } else if (skeleton.empty()) {
-    throw stap::InvalidArgumentError("give a task or a skeleton");
-  }
+  const planning::TableSkillSignatures signatures;
   const stap::WorldSnapshot given = request.task().empty() && !request.snapshot().state().objects().empty()
                                         ? sim_server::from_message(request.snapshot())
                                         : stap::WorldSnapshot{};
-  const planning::TableSkillSignatures signatures;
+  if (!request.task().empty()) {
+    const stap::sim::TaskSpec task = stap::sim::load_task(request.task(), config.tasks_dir);
+    if (skeleton.empty()) {
+      skeleton = task_skeleton(task, request.seed());
+    } else {
+      // A skeleton of its own is checked against the task's object names now, before sim_server resets.
+      stap::WorldSnapshot names;
+      for (const stap::sim::ObjectSlot& slot : task.objects) names.objects.push_back({slot.name, slot.kind, {}});
+      planning::make_planning_problem(names, skeleton, signatures);
+    }
+  } else if (skeleton.empty()) {
+    throw stap::InvalidArgumentError("give a task or a skeleton");
+  } else if (!given.objects.empty()) {
+    planning::make_planning_problem(given, skeleton, signatures);  // before the given scene replaces the world
+  }
 
   SimServerTask sim(participant(), config.sim_service,
                     std::chrono::milliseconds(static_cast<long long>(config.sim_call_timeout_s * 1000)));

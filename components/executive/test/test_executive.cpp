@@ -144,6 +144,11 @@ TEST(Executive, AnswersBadRequestsWithInvalidArgumentAndKeepsServing) {
       {"object not in the scene", [&](msg::SolveRequest& r) { r.skeleton({skill("pick", {"red_box", "table"})}); },
        "red_box"},
   };
+  // The world before the bad requests: Hook Reach 1, seed 3 (the bad ones name seed 0).
+  msg::SolveRequest setup = hook_reach(3);
+  setup.plan_only(true);
+  const auto before = solve.call(setup, {120s, 1s});
+  ASSERT_EQ(before.status().code(), msg::STATUS_OK) << before.status().message();
   for (const Case& c : cases) {
     msg::SolveRequest request = hook_reach();
     c.edit(request);
@@ -151,13 +156,23 @@ TEST(Executive, AnswersBadRequestsWithInvalidArgumentAndKeepsServing) {
     EXPECT_EQ(reply.status().code(), msg::STATUS_INVALID_ARGUMENT) << c.what << ": " << reply.status().message();
     EXPECT_NE(reply.status().message().find(c.message), std::string::npos) << c.what << ": " << reply.status().message();
   }
-  // A skeleton in sim_server's current scene (left by the last reset) is solved, plan only.
+  // A skeleton in sim_server's current scene is solved, plan only; no refused request moved that scene.
   msg::SolveRequest request;
   request.skeleton({skill("pick", {"hook", "table"})});
   request.plan_only(true);
   const auto reply = solve.call(request, {120s, 1s});
   ASSERT_EQ(reply.status().code(), msg::STATUS_OK) << reply.status().message();
   EXPECT_EQ(reply.first_plan().plan().size(), 1u);
+  const auto& objects_before = before.initial_snapshot().state().objects();
+  const auto& objects_after = reply.initial_snapshot().state().objects();
+  ASSERT_EQ(objects_after.size(), objects_before.size());
+  for (std::size_t i = 0; i < objects_before.size(); ++i) {
+    EXPECT_EQ(objects_after[i].name(), objects_before[i].name());
+    EXPECT_NEAR(objects_after[i].position().x(), objects_before[i].position().x(), 1e-9)
+        << objects_before[i].name();
+    EXPECT_NEAR(objects_after[i].position().y(), objects_before[i].position().y(), 1e-9)
+        << objects_before[i].name();
+  }
 }
 
 TEST(Executive, RefusesBeyondItsQueueAndCancelStopsARunningSolve) {
