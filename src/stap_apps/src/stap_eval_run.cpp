@@ -176,8 +176,14 @@ int eval_run_command(const std::vector<std::string>& args) {
     const Options o = parse(args);
     std::filesystem::create_directories(o.out);
     // Everything that can be refused is checked here, before any worker starts.
+    // Keyed by the task's own name (a task may be given as a path), which is what the rows record.
     std::map<std::string, sim::TaskSpec> tasks;
-    for (const std::string& t : o.tasks) tasks.emplace(t, sim::load_task(t, o.tasks_dir));
+    std::vector<std::string> task_names;
+    for (const std::string& t : o.tasks) {
+      sim::TaskSpec spec = sim::load_task(t, o.tasks_dir);
+      task_names.push_back(spec.name);
+      tasks.emplace(spec.name, std::move(spec));
+    }
     const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
     nn::SkillLibrary::load(o.models);
     {
@@ -188,7 +194,7 @@ int eval_run_command(const std::vector<std::string>& args) {
     for (const EpisodeRecord& r : read_evaluation_directory(o.out)) done.insert({r.task, r.method, r.instance});
     std::vector<Item> items;  // instance-major: an interrupted run has every (task, method) equally far along
     for (int i = o.first_instance; i < o.first_instance + o.instances; ++i) {
-      for (const std::string& t : o.tasks) {
+      for (const std::string& t : task_names) {
         for (const std::string& m : o.methods) {
           if (!done.count({t, m, i})) items.push_back({t, m, i});
         }
