@@ -10,6 +10,7 @@ file(GLOB STAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 stap_add_library(stap_core
   SOURCES ${STAP_CORE_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen yaml-cpp)
+target_link_libraries(stap_core PRIVATE ${CMAKE_DL_LIBS})  # dladdr: where an installed library lives
 
 include(CTest)
 file(GLOB STAP_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)

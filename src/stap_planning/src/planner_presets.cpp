@@ -1,10 +1,9 @@
 #include "stap_planning/planner_presets.hpp"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cstdlib>
 
+#include "stap_core/data_directory.hpp"
 #include "stap_core/errors.hpp"
 
 namespace stap::planning {
@@ -48,45 +47,18 @@ bool method_needs_uncertainty(const std::string& method, const PlannerPreset& pr
 
 namespace {
 
-fs::path source_planners_dir() { return fs::path(STAP_PLANNING_SOURCE_PLANNERS_DIR); }
-
-fs::path installed_planners_dir() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&installed_planners_dir), &info) == 0 || info.dli_fname == nullptr) return {};
-  std::error_code ec;
-  const fs::path library = fs::weakly_canonical(fs::path(info.dli_fname), ec);
-  if (ec) return {};
-  return library.parent_path().parent_path() / "share" / "stap_planning" / "planners";
-}
+void this_library() {}  // its address locates the installed library
 
 }  // namespace
 
 fs::path resolve_planners_dir(const fs::path& explicit_dir) {
-  std::error_code ec;
-  if (!explicit_dir.empty()) {
-    if (!fs::is_directory(explicit_dir, ec)) {
-      throw NotFoundError("planner presets directory '" + explicit_dir.string() + "' does not exist");
-    }
-    return explicit_dir;
-  }
-  if (const char* env = std::getenv("STAP_PLANNERS_DIR"); env != nullptr && *env != '\0') {
-    if (!fs::is_directory(env, ec)) throw NotFoundError(std::string("STAP_PLANNERS_DIR '") + env + "' does not exist");
-    return env;
-  }
-  for (const fs::path& candidate : {installed_planners_dir(), source_planners_dir()}) {
-    if (!candidate.empty() && fs::is_directory(candidate, ec)) return candidate;
-  }
-  throw NotFoundError("no planner presets directory: set STAP_PLANNERS_DIR or install share/stap_planning/planners");
+  return resolve_data_directory(
+      explicit_dir, {"planner presets", "STAP_PLANNERS_DIR",
+                     installed_data_directory(reinterpret_cast<const void*>(&this_library), "stap_planning", "planners"),
+                     fs::path(STAP_PLANNING_SOURCE_PLANNERS_DIR)});
 }
 
-std::vector<std::string> list_planner_presets(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(resolve_planners_dir(dir))) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> list_planner_presets(const fs::path& dir) { return yaml_file_stems(resolve_planners_dir(dir)); }
 
 PlannerPreset load_planner_preset(const std::string& name, const fs::path& dir) {
   fs::path file;

@@ -1,17 +1,16 @@
 #include "stap_sim/task_spec.hpp"
 
-#include <dlfcn.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "stap_core/data_directory.hpp"
 #include "stap_sim/scene.hpp"
 
 namespace stap::sim {
@@ -555,40 +554,14 @@ std::filesystem::path source_tasks_dir() {
 }
 
 std::filesystem::path installed_tasks_dir() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&installed_tasks_dir), &info) == 0 || info.dli_fname == nullptr) return {};
-  std::error_code ec;
-  const fs::path library = fs::weakly_canonical(fs::path(info.dli_fname), ec);
-  if (ec) return {};
-  return library.parent_path().parent_path() / "share" / "stap_sim" / "tasks";
+  return installed_data_directory(reinterpret_cast<const void*>(&installed_tasks_dir), "stap_sim", "tasks");
 }
 
 std::filesystem::path resolve_tasks_dir(const std::filesystem::path& explicit_dir, const std::filesystem::path& fallback) {
-  std::error_code ec;
-  if (!explicit_dir.empty()) {
-    if (!fs::is_directory(explicit_dir, ec)) throw NotFoundError("tasks directory '" + explicit_dir.string() + "' does not exist");
-    return explicit_dir;
-  }
-  if (const char* env = std::getenv("STAP_TASKS_DIR"); env != nullptr && *env != '\0') {
-    if (!fs::is_directory(env, ec)) throw NotFoundError("STAP_TASKS_DIR='" + std::string(env) + "' is not a directory");
-    return env;
-  }
-  const fs::path installed = installed_tasks_dir();
-  if (!installed.empty() && fs::is_directory(installed, ec)) return installed;
-  if (!fallback.empty() && fs::is_directory(fallback, ec)) return fallback;
-  throw NotFoundError("no tasks directory: pass one, set STAP_TASKS_DIR, or install share/stap_sim/tasks (tried '" +
-                      installed.string() + "' and '" + fallback.string() + "')");
+  return resolve_data_directory(explicit_dir, {"tasks", "STAP_TASKS_DIR", installed_tasks_dir(), fallback});
 }
 
-std::vector<std::string> list_tasks(const std::filesystem::path& dir) {
-  const fs::path root = resolve_tasks_dir(dir);
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(root)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> list_tasks(const std::filesystem::path& dir) { return yaml_file_stems(resolve_tasks_dir(dir)); }
 
 TaskSpec load_task(const std::string& name, const std::filesystem::path& dir) {
   std::error_code ec;
