@@ -14,6 +14,7 @@
 #include "stap_planning/execution.hpp"
 #include "stap_render/sequence.hpp"
 #include "stap_sim/scene_generator.hpp"
+#include "stap_sim/simulator_task.hpp"
 #include "stap_sim/task_spec.hpp"
 
 namespace executive {
@@ -25,11 +26,8 @@ namespace {
 
 // The skeleton of a task: its only variant's, or (a distribution) the variant sim_server draws for `seed`.
 std::vector<stap::SkeletonStep> task_skeleton(const stap::sim::TaskSpec& task, std::uint64_t seed) {
-  const std::vector<stap::sim::SkeletonAction> actions =
-      task.variants.size() == 1 ? task.variants[0].skeleton : stap::sim::SceneGenerator(task).generate(seed).skeleton;
-  std::vector<stap::SkeletonStep> skeleton;
-  for (const auto& a : actions) skeleton.push_back({stap::sim::to_string(a.skill), a.args});
-  return skeleton;
+  return stap::sim::skeleton_steps(task.variants.size() == 1 ? task.variants[0].skeleton
+                                                             : stap::sim::SceneGenerator(task).generate(seed).skeleton);
 }
 
 std::string action_text(const stap::ActionVector& a) {

@@ -17,6 +17,7 @@
 
 #include "stap_planning/planner_presets.hpp"
 #include "stap_sim/scene_generator.hpp"
+#include "stap_sim/simulator_task.hpp"
 
 namespace {
 
@@ -55,9 +56,8 @@ void BM_FirstPlan(benchmark::State& state) {
   std::unique_ptr<planning::Planner> planner = planning::make_planner(method, preset, models);
   std::vector<planning::PlanningProblem> problems;
   for (const stap::sim::GeneratedScene& scene : scenes(task)) {
-    std::vector<stap::SkeletonStep> skeleton;
-    for (const auto& a : scene.skeleton) skeleton.push_back({stap::sim::to_string(a.skill), a.args});
-    problems.push_back(planning::make_planning_problem(scene.snapshot, skeleton, models));
+    problems.push_back(
+        planning::make_planning_problem(scene.snapshot, stap::sim::skeleton_steps(scene.skeleton), models));
   }
   double predicted = 0.0;
   std::int64_t plans = 0;

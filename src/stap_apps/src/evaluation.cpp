@@ -132,8 +132,7 @@ EpisodeRecord run_episode(sim::SceneGenerator& generator, const std::string& met
 
   planning::LibrarySkillModels models(*context.library, context.pool);
   std::unique_ptr<planning::Planner> planner = planning::make_planner(method, context.preset, models, &world);
-  std::vector<SkeletonStep> skeleton;
-  for (const sim::SkeletonAction& a : scene.skeleton) skeleton.push_back({sim::to_string(a.skill), a.args});
+  const std::vector<SkeletonStep> skeleton = sim::skeleton_steps(scene.skeleton);
   planning::ExecutionOptions options;
   options.closed_loop = !planning::method_uses_simulator(method);
   options.seed = record.seed;

@@ -7,6 +7,13 @@
 
 namespace stap::sim {
 
+std::vector<SkeletonStep> skeleton_steps(const std::vector<SkeletonAction>& skeleton) {
+  std::vector<SkeletonStep> steps;
+  steps.reserve(skeleton.size());
+  for (const SkeletonAction& a : skeleton) steps.push_back({to_string(a.skill), a.args});
+  return steps;
+}
+
 WorldSnapshot SimulatorTask::snapshot() const { return simulator_.snapshot(); }
 
 void SimulatorTask::restore(const WorldSnapshot& snapshot) { simulator_.restore(snapshot); }
