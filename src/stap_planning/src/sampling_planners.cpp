@@ -77,9 +77,16 @@ void check_problem(const PlanningProblem& problem) {
   if (problem.steps.empty()) throw InvalidArgumentError("the planning problem has no steps");
 }
 
-std::unique_ptr<PlanScorer> default_scorer(std::unique_ptr<PlanScorer> scorer, SkillModels& models,
-                                           const ObjectiveConfig& objective) {
-  return scorer ? std::move(scorer) : std::make_unique<ModelScorer>(models, objective, 0);
+// Draws every action of the population from N(mean, sigma²), clamped to [−1, 1]. `normal` is the caller's, so
+// that a plan's draws form one sequence (the distribution keeps a spare value between calls).
+void sample_gaussian(Population& population, const nn::MatrixF& mean, const nn::MatrixF& sigma, std::mt19937_64& rng,
+                     std::normal_distribution<float>& normal) {
+  for (int t = 0; t < population.horizon; ++t) {
+    for (Eigen::Index b = 0; b < population.size; ++b) {
+      float* a = population.at(t, b);
+      for (int k = 0; k < kActionDimension; ++k) a[k] = std::clamp(mean(t, k) + sigma(t, k) * normal(rng), -1.0f, 1.0f);
+    }
+  }
 }
 
 void finish(PlanResult& result, PlanScorer& scorer, const PlanningProblem& problem, const Clock::time_point start) {
@@ -89,12 +96,17 @@ void finish(PlanResult& result, PlanScorer& scorer, const PlanningProblem& probl
 
 }  // namespace
 
+SamplingPlanner::SamplingPlanner(std::string name, SkillModels& models, const ObjectiveConfig& objective,
+                                 std::unique_ptr<PlanScorer> scorer)
+    : name_(std::move(name)),
+      models_(models),
+      scorer_(scorer ? std::move(scorer) : std::make_unique<ModelScorer>(models, objective, 0)) {}
+
 // ---- shooting -------------------------------------------------------------------------------------------------
 
 ShootingPlanner::ShootingPlanner(std::string name, SkillModels& models, ShootingConfig config,
                                  std::unique_ptr<PlanScorer> scorer)
-    : name_(std::move(name)), models_(models), config_(std::move(config)),
-      scorer_(default_scorer(std::move(scorer), models, config_.objective)) {}
+    : SamplingPlanner(std::move(name), models, config.objective, std::move(scorer)), config_(std::move(config)) {}
 
 PlanResult ShootingPlanner::plan(const PlanningProblem& problem, const PlanningTermination& termination,
                                  std::uint64_t seed, const ProgressCallback& progress) {
@@ -107,6 +119,7 @@ PlanResult ShootingPlanner::plan(const PlanningProblem& problem, const PlanningT
   std::normal_distribution<float> normal(0.0f, 1.0f);
   const bool from_policy = config_.init == "policy";
   const nn::MatrixF mean = from_policy ? policy_plan(models_, problem, seed) : nn::MatrixF();
+  const nn::MatrixF sigma = nn::MatrixF::Constant(T, kActionDimension, static_cast<float>(config_.sigma));
 
   const long long total = scaled_samples(config_.samples, config_.scale_samples_by_horizon, T);
   const Eigen::Index chunk = std::min<long long>(total, std::max<Eigen::Index>(1, scorer_->max_batch()));
@@ -122,14 +135,10 @@ PlanResult ShootingPlanner::plan(const PlanningProblem& problem, const PlanningT
     }
     const Eigen::Index n = std::min<long long>(chunk, total - result.samples);
     population.resize(T, n);
-    for (int t = 0; t < T; ++t) {
-      for (Eigen::Index b = 0; b < n; ++b) {
-        float* a = population.at(t, b);
-        for (int k = 0; k < kActionDimension; ++k) {
-          a[k] = from_policy ? std::clamp(mean(t, k) + static_cast<float>(config_.sigma) * normal(rng), -1.0f, 1.0f)
-                             : uniform(rng);
-        }
-      }
+    if (from_policy) {
+      sample_gaussian(population, mean, sigma, rng, normal);
+    } else {
+      for (float& v : population.values) v = uniform(rng);
     }
     if (from_policy && result.samples == 0) population.set_plan(0, mean);  // never worse than the policy
     const Eigen::Index scored = score_population(*scorer_, problem, population, n, termination, result.samples, scores);
@@ -158,8 +167,7 @@ PlanResult ShootingPlanner::plan(const PlanningProblem& problem, const PlanningT
 // ---- CEM ----------------------------------------------------------------------------------------------------
 
 CemPlanner::CemPlanner(std::string name, SkillModels& models, CemConfig config, std::unique_ptr<PlanScorer> scorer)
-    : name_(std::move(name)), models_(models), config_(std::move(config)),
-      scorer_(default_scorer(std::move(scorer), models, config_.objective)) {
+    : SamplingPlanner(std::move(name), models, config.objective, std::move(scorer)), config_(std::move(config)) {
   if (config_.elites >= config_.samples) {
     throw InvalidArgumentError("CEM needs more samples (" + std::to_string(config_.samples) + ") than elites (" +
                                std::to_string(config_.elites) + ")");
@@ -199,14 +207,7 @@ PlanResult CemPlanner::plan(const PlanningProblem& problem, const PlanningTermin
     const long long wanted = static_cast<long long>(std::llround(base * std::pow(config_.population_decay, iteration)));
     const Eigen::Index n = std::max<long long>(wanted, config_.elites + 2);
     population.resize(T, n);
-    for (int t = 0; t < T; ++t) {
-      for (Eigen::Index b = 0; b < n; ++b) {
-        float* a = population.at(t, b);
-        for (int k = 0; k < kActionDimension; ++k) {
-          a[k] = std::clamp(mean(t, k) + sigma(t, k) * normal(rng), -1.0f, 1.0f);
-        }
-      }
-    }
+    sample_gaussian(population, mean, sigma, rng, normal);
     // The previous elites first, then the mean itself (reference §6, CEM loop step 2).
     Eigen::Index fixed = 0;
     if (config_.keep_elites) {

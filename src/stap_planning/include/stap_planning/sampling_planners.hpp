@@ -62,35 +62,41 @@ struct CemConfig {
   }
 };
 
-/// @param models used for the policy plan (init "policy") and, without a scorer, for scoring (borrowed).
-/// @param scorer nullptr: a ModelScorer with config.objective.
-class ShootingPlanner : public Planner {
+/// What shooting and CEM share: their method name, the models (borrowed; used for the policy plan of init
+/// "policy" and, without a scorer of its own, for scoring) and the scorer.
+class SamplingPlanner : public Planner {
  public:
-  ShootingPlanner(std::string name, SkillModels& models, ShootingConfig config, std::unique_ptr<PlanScorer> scorer = {});
   std::string name() const override { return name_; }
-  PlanResult plan(const PlanningProblem& problem, const PlanningTermination& termination, std::uint64_t seed,
-                  const ProgressCallback& progress = {}) override;
 
- private:
+ protected:
+  /// @param scorer nullptr: a ModelScorer with `objective`.
+  SamplingPlanner(std::string name, SkillModels& models, const ObjectiveConfig& objective,
+                  std::unique_ptr<PlanScorer> scorer);
+
   std::string name_;
   SkillModels& models_;
-  ShootingConfig config_;
   std::unique_ptr<PlanScorer> scorer_;
 };
 
-class CemPlanner : public Planner {
+class ShootingPlanner : public SamplingPlanner {
  public:
-  /// @throws stap::InvalidArgumentError if elites ≥ samples.
-  CemPlanner(std::string name, SkillModels& models, CemConfig config, std::unique_ptr<PlanScorer> scorer = {});
-  std::string name() const override { return name_; }
+  ShootingPlanner(std::string name, SkillModels& models, ShootingConfig config, std::unique_ptr<PlanScorer> scorer = {});
   PlanResult plan(const PlanningProblem& problem, const PlanningTermination& termination, std::uint64_t seed,
                   const ProgressCallback& progress = {}) override;
 
  private:
-  std::string name_;
-  SkillModels& models_;
+  ShootingConfig config_;
+};
+
+class CemPlanner : public SamplingPlanner {
+ public:
+  /// @throws stap::InvalidArgumentError if elites ≥ samples.
+  CemPlanner(std::string name, SkillModels& models, CemConfig config, std::unique_ptr<PlanScorer> scorer = {});
+  PlanResult plan(const PlanningProblem& problem, const PlanningTermination& termination, std::uint64_t seed,
+                  const ProgressCallback& progress = {}) override;
+
+ private:
   CemConfig config_;
-  std::unique_ptr<PlanScorer> scorer_;
 };
 
 /// The deterministic policy along the learned rollout: no search. In closed loop this is the reference's
