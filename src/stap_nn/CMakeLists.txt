@@ -8,6 +8,7 @@ find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 
 # The git revision recorded in model manifests (at configure time; "-dirty" when the tree had changes).
 find_package(Git QUIET)
@@ -28,7 +29,7 @@ endif()
 file(GLOB STAP_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_nn
   SOURCES ${STAP_NN_SOURCES}
-  PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads)
+  PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp PROPERTIES
   COMPILE_DEFINITIONS "STAP_NN_GIT_REVISION=\"${STAP_NN_GIT_REVISION}\"")
 
@@ -47,4 +48,4 @@ stap_add_benchmark(bench_mlp SOURCES bench/bench_mlp.cpp LIBS stap_nn)
 stap_add_benchmark(bench_rollout SOURCES bench/bench_rollout.cpp LIBS stap_nn)
 target_include_directories(bench_rollout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)  # the tests' random skills
 
-stap_install_package(DEPENDENCIES stap_core Eigen3 Threads)
+stap_install_package(DEPENDENCIES stap_core Eigen3 Threads nlohmann_json)

@@ -8,6 +8,7 @@
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
   <depend>eigen</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
   <export><build_type>cmake</build_type></export>
