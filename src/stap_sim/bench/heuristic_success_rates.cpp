@@ -1,6 +1,7 @@
 // Heuristic success rate per primitive on the canonical scenes (bench/README in stap_sim).
 //
 //   stap_sim_heuristic_rates [--episodes N] [--paper] [--time-step S] [--iterations K] [--noisy]
+//                            [--drag-stiffness K]
 //
 // Each episode draws a canonical scene (scene.hpp) from its own seed, resets, runs the setup primitive
 // (Pick of the box or hook, with a fixed action) when the measured primitive needs something in hand, then
@@ -62,8 +63,10 @@ int main(int argc, char** argv) {
       config.solver_iterations = std::atoi(argv[++i]);
     } else if (arg == "--noisy") {
       noisy = true;
+    } else if (arg == "--drag-stiffness" && i + 1 < argc) {
+      config.drag_stiffness = std::atof(argv[++i]);  // 0: the rigid drag of before the compliant one
     } else {
-      std::fprintf(stderr, "usage: %s [--episodes N] [--paper] [--time-step S] [--iterations K] [--noisy]\n",
+      std::fprintf(stderr, "usage: %s [--episodes N] [--paper] [--time-step S] [--iterations K] [--noisy] [--drag-stiffness K]\n",
                    argv[0]);
       return 2;
     }
@@ -81,9 +84,9 @@ int main(int argc, char** argv) {
   };
   stap::sim::CanonicalSceneOptions options;
   options.box_sizes = config.box_sizes;
-  std::printf("config: time_step %.6f s, %d iterations, space %s, hand %.2f m/s, drag %.2f m/s, %s boxes, %s\n",
+  std::printf("config: time_step %.6f s, %d iterations, space %s, hand %.2f m/s, drag %.2f m/s at %.0f N/m, %s boxes, %s\n",
               config.time_step, config.solver_iterations, config.space.c_str(), config.hand_speed,
-              config.drag_speed, config.box_sizes.c_str(), noisy ? "training sampler (noisy)" : "pure heuristic");
+              config.drag_speed, config.drag_stiffness, config.box_sizes.c_str(), noisy ? "training sampler (noisy)" : "pure heuristic");
   std::printf("%-28s %8s %8s %8s %10s %10s  failures\n", "primitive", "episodes", "setup_x", "success", "rate",
               "ms/exec");
   Simulator sim(config);

@@ -233,6 +233,16 @@ DragPoses drag_poses(Episode& ep, int target, double r_reach, double r_drag, dou
   return out;
 }
 
+/// A drag with the hook on the compliant grasp (SimulationConfig::drag_stiffness); rigid again afterwards, while
+/// the hand is at rest, so the lift that follows carries the hook as before.
+bool compliant_drag(Episode& ep, const Eigen::Isometry3d& target, const std::string& what) {
+  const SimulationConfig& cfg = ep.config();
+  ep.world().set_grasp_compliance(cfg.drag_stiffness, cfg.drag_damping);
+  const bool moved = ep.linear_move(target, cfg.drag_speed, MotionChecks{}, what);
+  ep.world().set_grasp_compliance(0.0, 0.0);
+  return moved;
+}
+
 bool holding_hook(Episode& ep, int hook, const char* skill) {
   const int held = ep.world().held_object();
   if (held == hook) return true;
@@ -270,7 +280,7 @@ void run_pull(Episode& ep, const PrimitiveArguments& args, const std::array<doub
     ep.fail(FailureReason::kNotUpright, ep.name(target) + " was knocked over by the reach");
     return;
   }
-  if (!ep.linear_move(poses.end, cfg.drag_speed, MotionChecks{}, "the pull of " + ep.name(target))) return;
+  if (!compliant_drag(ep, poses.end, "the pull of " + ep.name(target))) return;
   if (checks && !ep.check_not_moved(others)) return;
   if (!ep.linear_move(poses.post, cfg.hand_speed, MotionChecks{}, "the lift after the pull")) return;
   if (checks && !ep.check_not_moved(others)) return;
@@ -318,7 +328,7 @@ void run_push(Episode& ep, const PrimitiveArguments& args, const std::array<doub
     ep.fail(FailureReason::kNotUpright, ep.name(target) + " was knocked over by the reach");
     return;
   }
-  if (!ep.linear_move(poses.end, cfg.drag_speed, MotionChecks{}, "the push of " + ep.name(target))) return;
+  if (!compliant_drag(ep, poses.end, "the push of " + ep.name(target))) return;
   if (!ep.check_not_moved(moved_watch)) return;
   const Pose now = ep.pose(target);
   const double r = now.position.head<2>().norm();
@@ -337,7 +347,7 @@ void run_push(Episode& ep, const PrimitiveArguments& args, const std::array<doub
       return;
     }
   }
-  if (!ep.linear_move(poses.reach, cfg.drag_speed, MotionChecks{}, "the retreat from " + ep.name(target))) return;
+  if (!compliant_drag(ep, poses.reach, "the retreat from " + ep.name(target))) return;
   if (!ep.upright(target)) {
     ep.fail(FailureReason::kNotUpright, ep.name(target) + " is not upright after the push");
     return;

@@ -492,9 +492,26 @@ void World::attach(int object) {
   dJointSetFixed(grasp_joint_);
 }
 
+void World::set_grasp_compliance(double stiffness, double damping) {
+  if (grasp_joint_ == nullptr) return;
+  compliant_grasp_ = stiffness > 0.0;
+  double erp = config_.world_erp;
+  double cfm = config_.world_cfm;
+  if (compliant_grasp_) {
+    // ODE's spring-damper equivalence for a constraint row: the joint then pulls with k·error + c·rate,
+    // solved implicitly, so it is stable at any stiffness and time step.
+    const double hk = config_.time_step * stiffness;
+    erp = hk / (hk + damping);
+    cfm = 1.0 / (hk + damping);
+  }
+  dJointSetFixedParam(grasp_joint_, dParamERP, erp);
+  dJointSetFixedParam(grasp_joint_, dParamCFM, cfm);
+}
+
 void World::detach() {
   if (grasp_joint_ != nullptr) dJointDestroy(grasp_joint_);
   grasp_joint_ = nullptr;
+  compliant_grasp_ = false;
   if (held_ >= 0) {
     dBodySetAutoDisableDefaults(objects_[held_].body);
     dBodyEnable(objects_[held_].body);
@@ -565,6 +582,13 @@ void World::collide_pair(dGeomID g1, dGeomID g2) {
 void World::step() {
   contacts_.clear();
   feedback_used_ = 0;
+  if (compliant_grasp_ && held_ >= 0) {
+    // Gravity compensation, as a torque-controlled arm applies it: without it a soft grasp sags by m·g/k.
+    dBodyID held = objects_[held_].body;
+    dMass mass;
+    dBodyGetMass(held, &mass);
+    dBodyAddForce(held, 0.0, 0.0, -mass.mass * config_.gravity);
+  }
   dSpaceCollide(scene_space_, this, &World::near_callback);
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(scene_space_), this,
                  &World::near_callback);

@@ -105,6 +105,10 @@ class World {
   /// Fixed joint hand ↔ object at the current relative pose. Precondition: nothing held.
   void attach(int object);
   void detach();
+  /// Makes the grasp joint a spring-damper of `stiffness` [N/m, and N·m/rad on its rotational rows] and
+  /// `damping` [N·s/m], with the held object's weight compensated, or rigid again for stiffness 0. No-op
+  /// when nothing is held. Pull and Push drag through it (SimulationConfig::drag_stiffness).
+  void set_grasp_compliance(double stiffness, double damping);
 
   // ---- stepping ----
   /// Objects whose contacts with the robot or held object are recorded as approach collisions.
@@ -143,6 +147,7 @@ class World {
   dJointGroupID contact_group_ = nullptr;
   dJointID grasp_joint_ = nullptr;
   int held_ = -1;
+  bool compliant_grasp_ = false;
 
   std::vector<ObjectBody> objects_;
   std::vector<int> robot_link_index_;   // PandaModel link frame of each link body

@@ -86,6 +86,31 @@ TEST_F(PhysicsTest, HookAndRackRestInTheirReferenceFrames) {
   EXPECT_NEAR(rack_box.min().z(), 0.0, 1.5e-3);
 }
 
+// The drag grasp of Pull and Push (SimulationConfig::drag_stiffness): a held hook pushed sideways by a steady
+// force settles F/k away from where the rigid grasp holds it, and does not sag under its own weight.
+TEST_F(PhysicsTest, CompliantGraspIsASpringOfTheConfiguredStiffness) {
+  WorldSnapshot state = scene_state({make_table(), make_hook(0.5, 0.0, 0.0)});
+  state.objects[1].state.pose.position.z() = 0.3;  // in the air: no contact but the grasp
+  const double force = 3.0;
+  const auto deflection = [&](double stiffness) {
+    detail::World world(config_, model_, state, 0);
+    world.hold_robot(world.robot_frame(motion::PandaModel::home(), {0.0, 0.0}));
+    world.attach(1);
+    world.set_grasp_compliance(stiffness, config_.drag_damping);
+    const Eigen::Vector3d start = world.object_pose(1).position;
+    for (int k = 0; k < static_cast<int>(2.0 / config_.time_step); ++k) {
+      dBodyAddForce(world.object(1).body, 0.0, force, 0.0);
+      world.step();
+    }
+    return Eigen::Vector3d(world.object_pose(1).position - start);
+  };
+  const Eigen::Vector3d soft = deflection(config_.drag_stiffness);
+  EXPECT_NEAR(soft.y(), force / config_.drag_stiffness, 0.2 * force / config_.drag_stiffness);
+  EXPECT_LT(std::abs(soft.z()), 2e-3) << "the weight is compensated";
+  const Eigen::Vector3d rigid = deflection(0.0);
+  EXPECT_LT(rigid.norm(), 1e-3);
+}
+
 TEST_F(PhysicsTest, RobotBodiesFollowTheArmAndNeverSleep) {
   const WorldSnapshot state = scene_state({make_table()});
   detail::World world(config_, model_, state, 0);

@@ -58,6 +58,13 @@ struct SimulationConfig {
   double joint_speed = 2.5;
   /// Peak hook speed while pulling or pushing [m/s] (ode_notes: ≤ 0.6 m/s safe, 1 m/s tips boxes over).
   double drag_speed = 0.5;
+  /// Compliant drag: while Pull and Push drag the target (and while Push retreats), the hook follows the hand
+  /// through a spring-damper of this stiffness [N/m] and damping [N·s/m], its weight compensated, instead of
+  /// rigidly. The reference drags with soft operational-space gains (kp, kv) = (49, 14) on an arm of a few kg
+  /// effective mass, i.e. about 150 N/m and 35 N·s/m; a rigid drag (stiffness 0) pushes on with unbounded force
+  /// when the target meets the rack and turns it. Rotational rows get the same numbers in N·m/rad.
+  double drag_stiffness = 150.0;
+  double drag_damping = 35.0;
   /// Pad speeds [m/s] while closing (slow enough that a pad penetrates ≤ 1 mm per step) and opening.
   double finger_close_speed = 0.1;
   double finger_open_speed = 0.3;
@@ -158,6 +165,8 @@ struct SimulationConfig {
     a.field("hand_speed", hand_speed, "peak Cartesian hand speed [m/s]", Range{0.01, 5.0});
     a.field("joint_speed", joint_speed, "peak joint speed of free-space moves [rad/s]", Range{0.01, 10.0});
     a.field("drag_speed", drag_speed, "peak pull/push speed [m/s]", Range{0.01, 2.0});
+    a.field("drag_stiffness", drag_stiffness, "hook stiffness while dragging, 0 = rigid [N/m]", Range{0.0, 1e6});
+    a.field("drag_damping", drag_damping, "hook damping while dragging [N s/m]", Range{0.0, 1e4});
     a.field("finger_close_speed", finger_close_speed, "pad closing speed [m/s]", Range{0.001, 1.0});
     a.field("finger_open_speed", finger_open_speed, "pad opening speed [m/s]", Range{0.001, 1.0});
     a.field("collision_links", collision_links, "arm links (1..7) with collision geoms");
