@@ -1,0 +1,213 @@
+#include "stap_data/generator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "stap_core/errors.hpp"
+#include "stap_core/policy_state.hpp"
+#include "stap_data/dataset_action.hpp"
+#include "stap_nn/json_config.hpp"
+#include "stap_nn/random.hpp"
+#include "stap_sim/simulation_config.hpp"
+
+namespace stap::data {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Streams of one execution, derived from its seed.
+constexpr std::uint64_t kExecutionStream = 0x45584543ull;  // "EXEC"
+constexpr std::uint64_t kCallStream = 0x43414c4cull;       // "CALL"
+constexpr std::uint64_t kActionStream = 0x41435431ull;     // "ACT1"
+constexpr std::uint64_t kRetryStream = 0x52455452ull;      // "RETR"
+
+// A uniform double in [0, 1) from 53 bits: unlike std::uniform_real_distribution, the same in every library.
+double unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+sim::SimulationConfig simulation_for(const std::string& preset) {
+  return preset == "paper_era" ? sim::SimulationConfig::paper_era() : sim::SimulationConfig{};
+}
+
+NormalizationTable normalization_for(const std::string& preset) {
+  return preset == "paper_era" ? NormalizationTable::paper_era() : NormalizationTable::head();
+}
+
+}  // namespace
+
+void DatasetGeneratorConfig::validate() const {
+  if (!sim::parse_skill(primitive)) throw ConfigError("primitive", "unknown primitive '" + primitive + "'");
+  if (shard_size < 1) throw ConfigError("shard_size", "must be at least 1");
+  if (!(max_failure_fraction >= 0.0 && max_failure_fraction <= 1.0)) {
+    throw ConfigError("max_failure_fraction", "must be in [0, 1]");
+  }
+  if (max_executions_per_sample < 1) throw ConfigError("max_executions_per_sample", "must be at least 1");
+  if (simulator_preset != "head" && simulator_preset != "paper_era") {
+    throw ConfigError("simulator_preset", "must be 'head' or 'paper_era', not '" + simulator_preset + "'");
+  }
+  scene.validate();
+}
+
+std::vector<std::string> failure_reason_names() {
+  std::vector<std::string> out;
+  for (int r = 0; r <= static_cast<int>(sim::FailureReason::kPhysicsError); ++r) {
+    out.emplace_back(sim::to_string(static_cast<sim::FailureReason>(r)));
+  }
+  return out;
+}
+
+ShardGenerator::ShardGenerator(DatasetGeneratorConfig config) : config_(std::move(config)) {
+  config_.validate();
+  skill_ = *sim::parse_skill(config_.primitive);
+  config_.scene.box_sizes = simulation_for(config_.simulator_preset).box_sizes;
+  table_ = make_call_table(skill_);
+  double total = 0.0;
+  for (double w : table_.weights) cumulative_.push_back(total += w);
+}
+
+ShardGenerator::~ShardGenerator() = default;
+
+sim::SceneGenerator& ShardGenerator::generator_for(std::uint32_t call) {
+  // One generator per symbolic state: the calls of a state share its scenes' predicates.
+  const std::uint32_t state = table_.calls[call].state;
+  auto it = generators_.find(state);
+  if (it == generators_.end()) {
+    it = generators_
+             .emplace(state, std::make_unique<sim::SceneGenerator>(make_task(table_, call), config_.scene,
+                                                                  simulation_for(config_.simulator_preset)))
+             .first;
+  }
+  return *it->second;
+}
+
+nn::DatasetShardInfo ShardGenerator::shard_info(std::uint32_t index) const {
+  nn::DatasetShardInfo info;
+  info.primitive = config_.primitive;
+  info.shard_index = index;
+  info.seed = config_.seed;
+  info.environment.skill = config_.primitive;
+  info.environment.state_layout = kStateLayoutId;
+  info.environment.normalization = normalization_for(config_.simulator_preset);
+  info.environment.simulator_preset = config_.simulator_preset;
+  for (const SymbolicState& s : table_.states) info.symbolic_states.push_back(s.to_string());
+  for (const DatasetCall& c : table_.calls) {
+    info.calls.push_back(c.action.to_string());
+    info.call_symbolic_state.push_back(c.state);
+  }
+  info.failure_reasons = failure_reason_names();
+  info.generator = nn::config_to_json(config_);
+  return info;
+}
+
+GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function<void(const ShardProgress&)>& progress,
+                                        long progress_every) {
+  const auto start = Clock::now();
+  GeneratedShard shard;
+  shard.info = shard_info(index);
+  ShardProgress& p = shard.progress;
+  const long max_failures = static_cast<long>(std::floor(config_.max_failure_fraction * config_.shard_size));
+  const long budget = static_cast<long>(config_.max_executions_per_sample) * config_.shard_size;
+  const NormalizationTable normalization = normalization_for(config_.simulator_preset);
+  long failures_kept = 0;
+  shard.samples.reserve(static_cast<std::size_t>(config_.shard_size));
+
+  for (std::uint64_t j = 0; p.kept < config_.shard_size; ++j) {
+    if (p.executions >= budget) {
+      throw ShardBudgetError(config_.primitive + " shard " + std::to_string(index) + ": only " +
+                             std::to_string(p.kept) + " of " + std::to_string(config_.shard_size) +
+                             " samples kept after " + std::to_string(p.executions) +
+                             " executions (max_executions_per_sample " +
+                             std::to_string(config_.max_executions_per_sample) + ")");
+    }
+    ++p.executions;
+    const std::uint64_t seed = nn::derive_seed(config_.seed, kExecutionStream + index, j);
+    const double u = unit(nn::derive_seed(seed, kCallStream, 0));
+    const auto call = static_cast<std::uint32_t>(
+        std::min<std::size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), u * cumulative_.back()) -
+                                  cumulative_.begin(),
+                              table_.calls.size() - 1));
+    CallStatistics& stats = shard.calls[call];
+    ++stats.executions;
+
+    sim::SceneGenerator& generator = generator_for(call);
+    std::optional<sim::GeneratedScene> scene;
+    std::uint64_t scene_seed = seed;
+    for (int retry = 0; retry <= config_.scene_retries && !scene; ++retry) {
+      scene_seed = retry == 0 ? seed : nn::derive_seed(seed, kRetryStream, static_cast<std::uint64_t>(retry));
+      try {
+        scene = generator.generate(scene_seed);
+      } catch (const sim::SceneGenerationError&) {
+      }
+    }
+    if (!scene) {
+      ++p.scene_failures;
+      ++stats.scene_failures;
+      continue;
+    }
+
+    const sim::SkeletonAction& action = table_.calls[call].action;
+    const WorldSnapshot& state = scene->snapshot;
+    std::mt19937_64 action_rng(nn::derive_seed(seed, kActionStream, 0));
+    DatasetActionOptions sampler;
+    sampler.heuristic_probability = config_.heuristic_probability;
+    sampler.noise_stddev = config_.heuristic_noise;
+    const sim::Action a = dataset_action(skill_, state, action.args, action_rng, sampler);
+
+    sim::Simulator& simulator = generator.simulator();
+    simulator.restore(state);
+    simulator.set_seed(scene_seed);
+    const sim::PrimitiveResult result = simulator.execute(sim::PrimitiveCall{config_.primitive, action.args, a});
+    const bool success = result.success();
+    if (success) {
+      ++stats.successes;
+    } else {
+      ++stats.failures[sim::to_string(result.failure)];
+      if (failures_kept >= max_failures) {
+        ++p.dropped_failures;
+        continue;
+      }
+      ++failures_kept;
+    }
+
+    std::vector<int> argument_rows;
+    for (const std::string& name : action.args) argument_rows.push_back(find_object_row(state.objects, name));
+    nn::DatasetSample sample;
+    sample.transition.state = encode_dynamics_state(state.observation(), argument_rows, normalization);
+    sample.transition.next_state = encode_dynamics_state(result.state.observation(), argument_rows, normalization);
+    for (int i = 0; i < kActionDimension; ++i) sample.transition.action[i] = static_cast<float>(a[static_cast<std::size_t>(i)]);
+    sample.transition.reward = success ? 1.0f : 0.0f;
+    sample.transition.num_object_rows = static_cast<int>(state.objects.size());
+    sample.transition.num_argument_rows = static_cast<int>(argument_rows.size());
+    sample.call = call;
+    sample.scene_seed = scene_seed;
+    sample.failure = static_cast<std::uint8_t>(result.failure);
+    shard.samples.push_back(std::move(sample));
+    ++p.kept;
+    if (success) ++p.successes;
+    if (progress && progress_every > 0 && p.executions % progress_every == 0) {
+      p.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      progress(p);
+    }
+  }
+  p.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (progress) progress(p);
+  return shard;
+}
+
+nlohmann::ordered_json call_statistics_json(const GeneratedShard& shard) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& [call, stats] : shard.calls) {
+    nlohmann::ordered_json row;
+    row["call"] = shard.info.calls.at(call);
+    row["symbolic_state"] = shard.info.symbolic_states.at(shard.info.call_symbolic_state.at(call));
+    row["executions"] = stats.executions;
+    row["successes"] = stats.successes;
+    row["scene_failures"] = stats.scene_failures;
+    row["failures"] = stats.failures;
+    out.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace stap::data

@@ -1,0 +1,93 @@
+#include "stap_data/generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "stap_core/errors.hpp"
+
+namespace stap::data {
+namespace {
+
+DatasetGeneratorConfig tiny(const std::string& primitive, int shard_size = 12) {
+  DatasetGeneratorConfig c;
+  c.primitive = primitive;
+  c.shard_size = shard_size;
+  c.seed = 7;
+  return c;
+}
+
+TEST(ShardGenerator, ShardIsDeterministicForItsIndex) {
+  ShardGenerator a(tiny("pick"));
+  ShardGenerator b(tiny("pick"));
+  const GeneratedShard first = a.generate(3);
+  const GeneratedShard again = b.generate(3);
+  ASSERT_EQ(first.samples.size(), 12u);
+  EXPECT_EQ(first.samples, again.samples);
+  const GeneratedShard other = a.generate(4);
+  EXPECT_NE(first.samples, other.samples);
+}
+
+TEST(ShardGenerator, SamplesAreConsistentLabelledExecutions) {
+  ShardGenerator generator(tiny("place", 10));
+  const GeneratedShard shard = generator.generate(0);
+  ASSERT_EQ(shard.samples.size(), 10u);
+  long executions = 0;
+  for (const auto& [call, stats] : shard.calls) executions += stats.executions;
+  EXPECT_EQ(executions, shard.progress.executions);
+  for (const nn::DatasetSample& s : shard.samples) {
+    EXPECT_EQ(s.transition.reward == 1.0f, s.failure == 0);
+    EXPECT_LT(s.call, shard.info.calls.size());
+    EXPECT_EQ(s.transition.num_argument_rows, 2);
+    EXPECT_GE(s.transition.num_object_rows, 3);  // table, rack and the held object at least
+    for (int i = 0; i < 4; ++i) EXPECT_LE(std::abs(s.transition.action[i]), 1.0f);
+  }
+}
+
+TEST(ShardGenerator, BalanceDropsFailuresBeyondTheirShare) {
+  DatasetGeneratorConfig c = tiny("pick", 6);
+  c.max_failure_fraction = 0.0;  // successes only
+  ShardGenerator generator(c);
+  const GeneratedShard shard = generator.generate(1);
+  ASSERT_EQ(shard.samples.size(), 6u);
+  for (const nn::DatasetSample& s : shard.samples) EXPECT_EQ(s.transition.reward, 1.0f);
+  EXPECT_EQ(shard.progress.successes, 6);
+  EXPECT_EQ(shard.progress.executions, 6 + shard.progress.dropped_failures + shard.progress.scene_failures);
+}
+
+TEST(ShardGenerator, RunsOutOfBudgetWithAClearError) {
+  DatasetGeneratorConfig c = tiny("push", 50);
+  c.max_failure_fraction = 0.0;
+  c.max_executions_per_sample = 1;  // 50 executions cannot all succeed
+  ShardGenerator generator(c);
+  try {
+    generator.generate(0);
+    FAIL() << "expected ShardBudgetError";
+  } catch (const ShardBudgetError& e) {
+    EXPECT_NE(std::string(e.what()).find("push shard 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ShardGenerator, WrittenShardReadsBackIdentically) {
+  ShardGenerator generator(tiny("pull", 5));
+  const GeneratedShard shard = generator.generate(2);
+  const auto dir = std::filesystem::temp_directory_path() / ("stap_data_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "pull");
+  const std::string stem = nn::dataset_shard_stem(dir.string(), "pull", 2);
+  nn::write_dataset_shard(stem, shard.info, shard.samples);
+  const nn::DatasetShard back = nn::read_dataset_shard(stem, "pull");
+  EXPECT_EQ(back.samples, shard.samples);
+  EXPECT_EQ(back.info.calls, shard.info.calls);
+  EXPECT_THROW(nn::read_dataset_shard(stem, "push"), std::exception);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ShardGenerator, BadConfigIsRefused) {
+  DatasetGeneratorConfig c = tiny("wave");
+  EXPECT_THROW(ShardGenerator{c}, ConfigError);
+  c = tiny("pick", 0);
+  EXPECT_THROW(ShardGenerator{c}, ConfigError);
+}
+
+}  // namespace
+}  // namespace stap::data
