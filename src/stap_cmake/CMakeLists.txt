@@ -6,4 +6,5 @@ install(FILES
   cmake/stap_cmakeConfig.cmake
   cmake/stap_conventions.cmake
   cmake/stap_package_config.cmake.in
+  cmake/stap_build_info.cmake
   DESTINATION share/stap_cmake/cmake)

@@ -8,6 +8,11 @@
 #       A Google Benchmark executable, installed to lib/<project>/ (run by launch_scripts/bench.sh, not by tests).
 #   stap_install_package([DEPENDENCIES pkg ...] [EXTRA_CONFIG text])
 #       Installs headers, exported targets and a <project>Config.cmake that finds DEPENDENCIES.
+#
+# Every target made by these helpers can #include "stap_build_info.h" (STAP_BUILD_GIT_REVISION,
+# STAP_BUILD_TYPE): one header per package, rewritten at build time by the <project>_build_info target (see
+# stap_build_info.cmake). Include it only where the values are used (a main, one build_info.cpp): a source that
+# includes it recompiles after every commit.
 
 include_guard(GLOBAL)
 
@@ -34,7 +39,27 @@ set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_LIBDIR lib)
 
+set(_STAP_BUILD_INFO_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/stap_build_info.cmake)
+find_package(Git QUIET)
+
+# The package's build-info header: one custom target per package, run on every build (it has no output that
+# could be up to date), which rewrites the header only when the revision or build type changed.
+function(_stap_use_build_info target)
+  set(dir ${PROJECT_BINARY_DIR}/stap_build_info)
+  if(NOT TARGET ${PROJECT_NAME}_build_info)
+    add_custom_target(${PROJECT_NAME}_build_info
+      COMMAND ${CMAKE_COMMAND} -DOUTPUT=${dir}/stap_build_info.h -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${_STAP_BUILD_INFO_SCRIPT}
+      BYPRODUCTS ${dir}/stap_build_info.h
+      COMMENT "Build info of ${PROJECT_NAME} (git revision, build type)"
+      VERBATIM)
+  endif()
+  target_include_directories(${target} PRIVATE ${dir})
+  add_dependencies(${target} ${PROJECT_NAME}_build_info)
+endfunction()
+
 function(_stap_apply_flags target)
+  _stap_use_build_info(${target})
   # -Wno-maybe-uninitialized: GCC 12 reports false positives inside Eigen's fixed-size reductions with AVX-512.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-maybe-uninitialized)
   if(STAP_WARNINGS_AS_ERRORS)
