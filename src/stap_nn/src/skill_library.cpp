@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "stap_core/errors.hpp"
@@ -60,14 +61,28 @@ std::unique_ptr<SkillLibrary> SkillLibrary::load(const std::string& directory, c
     dyn.networks = {{kDynamicsNetwork, dynamics_architecture({256, 256})}};
     s->dynamics = load_model(base + "dynamics", dyn);
     s->rollout.name = name;
-    s->rollout.critics = {&s->sac.network("critic.0"), &s->sac.network("critic.1")};
+    // Every Q-head the file has, in order (two from SAC, eight from the dataset pipeline).
+    for (int h = 0; s->sac.manifest.find_network("critic." + std::to_string(h)) != nullptr; ++h) {
+      s->rollout.critics.push_back(&s->sac.network("critic." + std::to_string(h)));
+    }
     s->rollout.dynamics = &s->dynamics.network(kDynamicsNetwork);
     s->rollout.actor = &s->sac.network("actor");
-    if (options.uncertainty == LibraryUncertainty::kEnsemble) {
+    // A dataset-pipeline skill (more than SAC's two heads) without an ensemble file uses its own heads' spread
+    // where an ensemble is asked for, so that the planners' ensemble filter works on either library unchanged.
+    const bool heads_for_ensemble = options.uncertainty == LibraryUncertainty::kEnsemble &&
+                                    s->rollout.critics.size() > 2 && !std::filesystem::exists(base + "ensemble.json");
+    if (options.uncertainty == LibraryUncertainty::kEnsemble && !heads_for_ensemble) {
       s->ensemble = load_model(base + "ensemble", expectations(kEnsembleKind, name, options));
       std::vector<const MlpF*> members;
       for (const auto& [member, net] : s->ensemble->networks) members.push_back(&net);
       s->uncertainty = std::make_unique<QEnsemble>(members);
+      s->rollout.uncertainty = s->uncertainty.get();
+    } else if (options.uncertainty == LibraryUncertainty::kCriticHeads || heads_for_ensemble) {
+      if (s->rollout.critics.size() < 2) {
+        throw ModelMismatchError("model " + base + "sac has " + std::to_string(s->rollout.critics.size()) +
+                                 " Q-head; the heads' spread needs at least two");
+      }
+      s->uncertainty = std::make_unique<QEnsemble>(s->rollout.critics);
       s->rollout.uncertainty = s->uncertainty.get();
     }
     library->skills_.push_back(std::move(s));

@@ -2,7 +2,8 @@
 
 /// @file
 /// A skill library directory as the servers and planners use it: per skill `<dir>/<skill>/sac.*` (actor and
-/// twin critics), `<dir>/<skill>/dynamics.*` and optionally `<dir>/<skill>/ensemble.*` (critic ensemble),
+/// its Q-heads critic.0 … critic.<K−1>: the SAC pipeline's twin critics, or the dataset pipeline's 8 heads),
+/// `<dir>/<skill>/dynamics.*` and optionally `<dir>/<skill>/ensemble.*` (critic ensemble),
 /// each checked against what this build expects (ModelMismatchError naming every difference), plus the
 /// table domain's skill signatures (argument types and counts).
 
@@ -27,7 +28,10 @@ struct SkillSignature {
 /// pick(object, support), place(object, target), pull(target, hook), push(target, hook[, rack]).
 const std::vector<SkillSignature>& table_skill_signatures();
 
-enum class LibraryUncertainty { kNone, kEnsemble };
+/// kEnsemble: the separate critic ensemble (`ensemble.*`), or, for a skill model with more than two Q-heads
+/// (the dataset pipeline's 8) and no ensemble file, kCriticHeads; kCriticHeads: the spread of the skill
+/// model's own Q-heads (at least two) as the std, the mean of their clipped values as the mean (QEnsemble).
+enum class LibraryUncertainty { kNone, kEnsemble, kCriticHeads };
 
 struct SkillLibraryOptions {
   std::vector<std::string> skills{"pick", "place", "pull", "push"};
