@@ -42,6 +42,9 @@ if(BUILD_TESTING)
     # White-box tests may include the internal headers in src/.
     target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   endforeach()
+  # The shipped library in the source tree, read at test time.
+  target_compile_definitions(test_committed_models PRIVATE
+    STAP_SOURCE_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../models")
 endif()
 
 stap_add_benchmark(bench_mlp SOURCES bench/bench_mlp.cpp LIBS stap_nn)

@@ -21,7 +21,7 @@
 #include "skill_training_config.hpp"
 #include "stap_core/errors.hpp"
 #include "stap_nn/file_io.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/model_file.hpp"
 #include "stap_sim/scene_generator.hpp"
 #include "stap_sim/task_spec.hpp"
@@ -65,12 +65,12 @@ nn::Json deviations_from_reference(const nn::SacConfig& used) {
   const nn::Json reference = nn::config_to_json(nn::SacConfig{});
   const nn::Json current = nn::config_to_json(used);
   nn::Json out = nn::Json::object();
-  for (const auto& [key, value] : current.as_object()) {
+  for (const auto& [key, value] : current.items()) {
     if (key == "num_threads" || key == "log_every" || key == "seed") continue;
-    const nn::Json* ref = reference.find(key);
-    if (ref == nullptr || *ref != value) {
+    const auto ref = reference.find(key);
+    if (ref == reference.end() || *ref != value) {
       nn::Json d = nn::Json::object();
-      d["reference"] = ref ? *ref : nn::Json();
+      d["reference"] = ref != reference.end() ? *ref : nn::Json();
       d["used"] = value;
       out[key] = d;
     }
@@ -217,15 +217,17 @@ void install(const Options& o, nn::SacTrainer& trainer, double wall_seconds) {
 
 void print_summary(const Options& o, const nn::ModelManifest& m, double wall_seconds) {
   std::printf("skill %s: %lld steps, %lld episodes, %s wall time\n", o.skill.c_str(),
-              static_cast<long long>(m.training.at("steps").as_int()),
-              static_cast<long long>(m.training.at("episodes").as_int()), format_duration(wall_seconds).c_str());
-  if (const nn::Json* t = m.metrics.find("test")) {
-    const nn::Json& p = t->at("planner_like");
+              static_cast<long long>(nn::json_int(m.training.at("steps"))),
+              static_cast<long long>(nn::json_int(m.training.at("episodes"))), format_duration(wall_seconds).c_str());
+  if (m.metrics.contains("test")) {
+    const nn::Json& t = m.metrics.at("test");
+    const nn::Json& p = t.at("planner_like");
     std::printf("test (%lld held-out episodes): deterministic success %.3f; planner-like actions (sigma %.2f): "
                 "success %.3f, mean Q %.3f, ECE %.3f, AUROC %.3f, Brier %.3f\n",
-                static_cast<long long>(t->at("episodes").as_int()), t->at("success_rate").as_double(),
-                t->at("planner_noise").as_double(), p.at("success_rate").as_double(), p.at("mean_q").as_double(),
-                p.at("ece").as_double(), p.at("auroc").as_double(), p.at("brier").as_double());
+                static_cast<long long>(nn::json_int(t.at("episodes"))), nn::json_double(t.at("success_rate")),
+                nn::json_double(t.at("planner_noise")), nn::json_double(p.at("success_rate")),
+                nn::json_double(p.at("mean_q")), nn::json_double(p.at("ece")), nn::json_double(p.at("auroc")),
+                nn::json_double(p.at("brier")));
   }
 }
 

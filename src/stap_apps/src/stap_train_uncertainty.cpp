@@ -23,7 +23,7 @@
 #include "stap_nn/dynamics_trainer.hpp"
 #include "stap_nn/ensemble.hpp"
 #include "stap_nn/file_io.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/model_file.hpp"
 #include "stap_nn/random.hpp"
 #include "stap_nn/scod.hpp"

@@ -123,11 +123,11 @@ DynamicsMetrics evaluate_dynamics(const MlpF& model, const DynamicsDataset& data
 
 Json DynamicsMetrics::to_json() const {
   Json j = Json::object();
-  j["transitions"] = Json(static_cast<long long>(transitions));
+  j["transitions"] = static_cast<std::int64_t>(transitions);
   j["mse_normalized"] = mse;
-  j["feature_mae_physical"] = Json::array_of(feature_mae);
-  j["feature_names"] = Json::array_of(std::vector<std::string>{"x", "y", "z", "wx", "wy", "wz", "box_x", "box_y",
-                                                               "box_z", "head_length", "handle_length", "handle_y"});
+  j["feature_mae_physical"] = feature_mae;
+  j["feature_names"] = std::vector<std::string>{"x",     "y",     "z",     "wx",          "wy",            "wz",
+                                                "box_x", "box_y", "box_z", "head_length", "handle_length", "handle_y"};
   j["position_error_median_m"] = position_error_median_m;
   j["position_error_p90_m"] = position_error_p90_m;
   j["moved_position_error_median_m"] = moved_position_error_median_m;

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "stap_core/errors.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/skill_model.hpp"
 
 namespace stap::nn {
@@ -11,12 +11,14 @@ namespace stap::nn {
 SkillEnvironmentInfo environment_from_description(const Json& description) {
   try {
     SkillEnvironmentInfo info;
-    info.skill = description.at("skill").as_string();
-    info.state_layout = description.at("state_layout").as_string();
+    info.skill = description.at("skill").get<std::string>();
+    info.state_layout = description.at("state_layout").get<std::string>();
     info.normalization = normalization_from_json(description.at("normalization"));
-    info.simulator_preset = description.at("simulator_preset").as_string();
+    info.simulator_preset = description.at("simulator_preset").get<std::string>();
     return info;
-  } catch (const JsonError& e) {
+  } catch (const Json::exception& e) {
+    throw FileFormatError(std::string("replay buffer description: ") + e.what());
+  } catch (const std::invalid_argument& e) {  // InvalidArgumentError: a malformed normalisation table
     throw FileFormatError(std::string("replay buffer description: ") + e.what());
   }
 }
@@ -43,8 +45,8 @@ DynamicsMetrics train_dynamics(const DynamicsConfig& config, const ReplayBuffer&
     return evaluate_dynamics(model, eval_set, environment.normalization, &eval_pool).to_json();
   };
   o.identity["skill"] = environment.skill;
-  o.identity["successful_transitions"] = Json(static_cast<long long>(all.size()));
-  o.identity["hidden_sizes"] = Json::array_of(config.hidden_sizes);
+  o.identity["successful_transitions"] = static_cast<std::int64_t>(all.size());
+  o.identity["hidden_sizes"] = Json(config.hidden_sizes);
   o.identity["holdout_fraction"] = config.holdout_fraction;
   o.identity["init_gain"] = config.init_gain;
   RegressionTrainer trainer(config.training, net, train.inputs, residuals, o);
@@ -58,9 +60,9 @@ DynamicsMetrics train_dynamics(const DynamicsConfig& config, const ReplayBuffer&
   m.settings["empty_rows"] = "copied (zero)";
   m.settings["action_input"] = "normalised action in [-1, 1]";
   m.training = config_to_json(config);
-  m.training["train_transitions"] = Json(static_cast<long long>(train.size()));
-  m.training["holdout_transitions"] = Json(static_cast<long long>(holdout.size()));
-  m.training["steps_done"] = Json(static_cast<long long>(trainer.step()));
+  m.training["train_transitions"] = static_cast<std::int64_t>(train.size());
+  m.training["holdout_transitions"] = static_cast<std::int64_t>(holdout.size());
+  m.training["steps_done"] = static_cast<std::int64_t>(trainer.step());
   m.metrics["holdout"] = metrics.to_json();
   save_model(options.output_directory + "/dynamics", m, {{kDynamicsNetwork, &net}});
   return metrics;

@@ -67,7 +67,7 @@ std::vector<MlpF> train_ensemble(const EnsembleConfig& config, const CriticDatas
     o.output_directory = output_directory;
     o.name = "member." + std::to_string(m);
     if (on_progress) o.on_progress = [&, m](const RegressionProgress& p) { on_progress(m, p); };
-    o.identity["samples"] = Json(static_cast<long long>(data.inputs.rows()));
+    o.identity["samples"] = static_cast<std::int64_t>(data.inputs.rows());
     RegressionTrainer trainer(c, members.back(), data.inputs, data.rewards, o);
     trainer.resume();
     trainer.train();

@@ -12,7 +12,7 @@ namespace stap::nn {
 Json to_json(const MlpArchitecture& a) {
   Json j = Json::object();
   j["input_size"] = a.input_size;
-  j["hidden_sizes"] = Json::array_of(a.hidden_sizes);
+  j["hidden_sizes"] = a.hidden_sizes;
   j["output_size"] = a.output_size;
   j["hidden_activation"] = to_string(a.hidden_activation);
   j["output_activation"] = to_string(a.output_activation);
@@ -21,11 +21,11 @@ Json to_json(const MlpArchitecture& a) {
 
 MlpArchitecture architecture_from_json(const Json& j) {
   MlpArchitecture a;
-  a.input_size = static_cast<int>(j.at("input_size").as_int());
-  for (const Json& h : j.at("hidden_sizes").as_array()) a.hidden_sizes.push_back(static_cast<int>(h.as_int()));
-  a.output_size = static_cast<int>(j.at("output_size").as_int());
-  a.hidden_activation = parse_activation(j.at("hidden_activation").as_string());
-  a.output_activation = parse_activation(j.at("output_activation").as_string());
+  a.input_size = static_cast<int>(json_int(j.at("input_size")));
+  for (const Json& h : json_array(j.at("hidden_sizes"))) a.hidden_sizes.push_back(static_cast<int>(json_int(h)));
+  a.output_size = static_cast<int>(json_int(j.at("output_size")));
+  a.hidden_activation = parse_activation(j.at("hidden_activation").get<std::string>());
+  a.output_activation = parse_activation(j.at("output_activation").get<std::string>());
   return a;
 }
 
@@ -47,29 +47,29 @@ Json to_json(const NormalizationTable& t) {
   Json j = Json::object();
   j["name"] = normalization_name(t);
   j["empty_rows"] = t.empty_rows == EmptyRows::kZero ? "zero" : "like_reference";
-  j["low"] = Json::array_of(t.low);
-  j["high"] = Json::array_of(t.high);
+  j["low"] = t.low;
+  j["high"] = t.high;
   return j;
 }
 
 NormalizationTable normalization_from_json(const Json& j) {
   NormalizationTable t;
-  const std::string rows = j.at("empty_rows").as_string();
+  const std::string rows = j.at("empty_rows").get<std::string>();
   if (rows == "zero") {
     t.empty_rows = EmptyRows::kZero;
   } else if (rows == "like_reference") {
     t.empty_rows = EmptyRows::kLikeReference;
   } else {
-    throw JsonError("empty_rows must be 'zero' or 'like_reference', got '" + rows + "'");
+    throw InvalidArgumentError("empty_rows must be 'zero' or 'like_reference', got '" + rows + "'");
   }
-  const Json& low = j.at("low");
-  const Json& high = j.at("high");
+  const Json& low = json_array(j.at("low"));
+  const Json& high = json_array(j.at("high"));
   if (low.size() != t.low.size() || high.size() != t.high.size()) {
-    throw JsonError("low and high need " + std::to_string(t.low.size()) + " values each");
+    throw InvalidArgumentError("low and high need " + std::to_string(t.low.size()) + " values each");
   }
   for (std::size_t i = 0; i < t.low.size(); ++i) {
-    t.low[i] = low[i].as_double();
-    t.high[i] = high[i].as_double();
+    t.low[i] = json_double(low[i]);
+    t.high[i] = json_double(high[i]);
   }
   return t;
 }
@@ -106,32 +106,38 @@ Json ModelManifest::to_json() const {
 
 ModelManifest ModelManifest::from_json(const Json& j, const std::string& source) {
   ModelManifest m;
+  auto invalid = [&](const std::string& what) {
+    return FileFormatError(source + ": not a valid model manifest: " + what);
+  };
   try {
-    const std::string format = j.at("format").as_string();
-    if (format != kFormat) throw JsonError("format is '" + format + "', expected '" + kFormat + "'");
-    const std::int64_t version = j.at("format_version").as_int();
+    json_object(j);
+    const std::string format = j.at("format").get<std::string>();
+    if (format != kFormat) throw invalid("format is '" + format + "', expected '" + kFormat + "'");
+    const std::int64_t version = json_int(j.at("format_version"));
     if (version != kFormatVersion) {
-      throw JsonError("format_version is " + std::to_string(version) + ", this build reads " +
-                      std::to_string(kFormatVersion));
+      throw invalid("format_version is " + std::to_string(version) + ", this build reads " +
+                    std::to_string(kFormatVersion));
     }
-    m.kind = j.at("kind").as_string();
-    m.skill = j.at("skill").as_string();
-    for (const Json& e : j.at("networks").as_array()) {
-      m.networks.push_back({e.at("name").as_string(), architecture_from_json(e.at("architecture"))});
+    m.kind = j.at("kind").get<std::string>();
+    m.skill = j.at("skill").get<std::string>();
+    for (const Json& e : json_array(j.at("networks"))) {
+      m.networks.push_back({e.at("name").get<std::string>(), architecture_from_json(e.at("architecture"))});
     }
     const Json& state = j.at("state");
-    m.state_layout = state.at("layout").as_string();
+    m.state_layout = state.at("layout").get<std::string>();
     m.normalization = normalization_from_json(state.at("normalization"));
-    m.simulator_preset = j.at("simulator_preset").as_string();
-    if (const Json* s = j.find("settings")) m.settings = *s;
-    if (const Json* t = j.find("training")) m.training = *t;
-    if (const Json* g = j.find("git_revision")) m.git_revision = g->as_string();
-    if (const Json* mt = j.find("metrics")) m.metrics = *mt;
+    m.simulator_preset = j.at("simulator_preset").get<std::string>();
+    if (j.contains("settings")) m.settings = j.at("settings");
+    if (j.contains("training")) m.training = j.at("training");
+    if (j.contains("git_revision")) m.git_revision = j.at("git_revision").get<std::string>();
+    if (j.contains("metrics")) m.metrics = j.at("metrics");
     const Json& weights = j.at("weights");
-    m.weights_file = weights.at("file").as_string();
-    if (const Json* c = weights.find("fnv1a64")) m.weights_fnv1a64 = c->as_string();
-  } catch (const std::invalid_argument& e) {  // JsonError and InvalidArgumentError (activation names)
-    throw FileFormatError(source + ": not a valid model manifest: " + e.what());
+    m.weights_file = weights.at("file").get<std::string>();
+    if (weights.contains("fnv1a64")) m.weights_fnv1a64 = weights.at("fnv1a64").get<std::string>();
+  } catch (const Json::exception& e) {
+    throw invalid(e.what());
+  } catch (const std::invalid_argument& e) {  // InvalidArgumentError: activation names, the normalisation table
+    throw invalid(e.what());
   }
   return m;
 }
@@ -234,7 +240,7 @@ ModelManifest read_manifest(const std::string& stem) {
   Json j;
   try {
     j = Json::parse(read_file(path));
-  } catch (const JsonError& e) {
+  } catch (const Json::parse_error& e) {
     throw FileFormatError(path + ": " + e.what());
   }
   return ModelManifest::from_json(j, path);

@@ -9,7 +9,7 @@
 #include "stap_core/errors.hpp"
 #include "stap_nn/build_info.hpp"
 #include "stap_nn/file_io.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/safetensors.hpp"
 
 namespace stap::nn {
@@ -85,10 +85,10 @@ void RegressionTrainer::evaluate_now() {
   std::ostringstream header, line;
   header << "step";
   line << step_;
-  for (const auto& [key, value] : last_evaluation_.as_object()) {
+  for (const auto& [key, value] : json_object(last_evaluation_).items()) {
     if (!value.is_number()) continue;
     header << "," << key;
-    line << "," << value.as_double();
+    line << "," << value.get<double>();
   }
   eval_header_ = header.str();
   eval_rows_.push_back(line.str());
@@ -137,12 +137,12 @@ void RegressionTrainer::save_checkpoint() {
   add("adam.m", adam_.first_moment());
   add("adam.v", adam_.second_moment());
   Json state = Json::object();
-  state["step"] = Json(static_cast<long long>(step_));
-  state["adam_steps"] = Json(static_cast<long long>(adam_.steps()));
+  state["step"] = static_cast<std::int64_t>(step_);
+  state["adam_steps"] = static_cast<std::int64_t>(adam_.steps());
   state["loss_sum"] = loss_sum_;
-  state["loss_count"] = Json(static_cast<long long>(loss_count_));
-  state["train_rows"] = Json::array_of(train_rows_);
-  state["eval_rows"] = Json::array_of(eval_rows_);
+  state["loss_count"] = static_cast<std::int64_t>(loss_count_);
+  state["train_rows"] = train_rows_;
+  state["eval_rows"] = eval_rows_;
   state["eval_header"] = eval_header_;
   state["last_evaluation"] = last_evaluation_;
   write_safetensors(checkpoint_path(), tensors,
@@ -162,12 +162,13 @@ bool RegressionTrainer::resume() {
   if (file.metadata("format") != kFormat) throw FileFormatError(path + ": not a regression checkpoint");
   std::vector<std::string> diffs;
   try {
-    const Json saved = Json::parse(file.metadata("config"));
+    const Json saved = json_object(Json::parse(file.metadata("config")));
     const Json current = config_to_json(config_);
-    for (const auto& [key, value] : current.as_object()) {
-      const Json* old = saved.find(key);
-      if (!kResumableKeys.count(key) && (!old || *old != value)) {
-        diffs.push_back("'" + key + "' is " + (old ? old->dump() : "missing") + " there, " + value.dump() + " now");
+    for (const auto& [key, value] : current.items()) {
+      const auto old = saved.find(key);
+      const bool missing = old == saved.end();
+      if (!kResumableKeys.count(key) && (missing || *old != value)) {
+        diffs.push_back("'" + key + "' is " + (missing ? "missing" : old->dump()) + " there, " + value.dump() + " now");
       }
     }
     if (Json::parse(file.metadata("identity")) != options_.identity) {
@@ -188,18 +189,18 @@ bool RegressionTrainer::resume() {
     file.copy_to("adam.m", DType::kF32, {n}, m.data());
     file.copy_to("adam.v", DType::kF32, {n}, v.data());
     const Json state = Json::parse(file.metadata("state"));
-    adam_.set_state(state.at("adam_steps").as_int(), m, v);
-    step_ = state.at("step").as_int();
-    loss_sum_ = state.at("loss_sum").as_double();
-    loss_count_ = state.at("loss_count").as_int();
+    adam_.set_state(json_int(state.at("adam_steps")), m, v);
+    step_ = json_int(state.at("step"));
+    loss_sum_ = json_double(state.at("loss_sum"));
+    loss_count_ = json_int(state.at("loss_count"));
     train_rows_.clear();
     eval_rows_.clear();
-    for (const Json& r : state.at("train_rows").as_array()) train_rows_.push_back(r.as_string());
-    for (const Json& r : state.at("eval_rows").as_array()) eval_rows_.push_back(r.as_string());
-    eval_header_ = state.at("eval_header").as_string();
-    last_evaluation_ = state.at("last_evaluation");
+    for (const Json& r : json_array(state.at("train_rows"))) train_rows_.push_back(r.get<std::string>());
+    for (const Json& r : json_array(state.at("eval_rows"))) eval_rows_.push_back(r.get<std::string>());
+    eval_header_ = state.at("eval_header").get<std::string>();
+    last_evaluation_ = json_object(state.at("last_evaluation"));
     set_rng_state(rng_, file.metadata("rng"));
-  } catch (const JsonError& e) {
+  } catch (const Json::exception& e) {
     throw FileFormatError(path + ": " + e.what());
   }
   // The logs restart from the checkpoint's history (rows written after it are dropped).

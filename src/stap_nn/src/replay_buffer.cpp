@@ -114,9 +114,9 @@ std::map<std::string, std::string> ReplayBuffer::metadata(const std::string& pre
   Json j = Json::object();
   j["format"] = kReplayFormat;
   j["version"] = kReplayVersion;
-  j["capacity"] = Json(capacity_);
-  j["size"] = Json(size_);
-  j["next"] = Json(next_);
+  j["capacity"] = capacity_;
+  j["size"] = size_;
+  j["next"] = next_;
   j["state_order"] = "dynamics";
   return {{prefix + "ring", j.dump()}};
 }
@@ -126,13 +126,13 @@ ReplayBuffer ReplayBuffer::from_file(const SafetensorsFile& file, const std::str
   std::size_t capacity = 0, size = 0, next = 0;
   try {
     ring = Json::parse(file.metadata(prefix + "ring"));
-    if (ring.at("format").as_string() != kReplayFormat || ring.at("version").as_int() != kReplayVersion) {
+    if (ring.at("format").get<std::string>() != kReplayFormat || json_int(ring.at("version")) != kReplayVersion) {
       throw FileFormatError("unsupported replay buffer format " + ring.dump());
     }
-    capacity = static_cast<std::size_t>(ring.at("capacity").as_int());
-    size = static_cast<std::size_t>(ring.at("size").as_int());
-    next = static_cast<std::size_t>(ring.at("next").as_int());
-  } catch (const JsonError& e) {
+    capacity = static_cast<std::size_t>(json_int(ring.at("capacity")));
+    size = static_cast<std::size_t>(json_int(ring.at("size")));
+    next = static_cast<std::size_t>(json_int(ring.at("next")));
+  } catch (const Json::exception& e) {
     throw FileFormatError(file.name() + ": replay buffer metadata: " + e.what());
   }
   if (capacity == 0 || size > capacity || next >= capacity || (size < capacity && next != 0)) {
@@ -179,7 +179,7 @@ ReplayBuffer ReplayBuffer::load(const std::string& path, Json* description) {
   if (description) {
     try {
       *description = Json::parse(file.metadata("description"));
-    } catch (const JsonError& e) {
+    } catch (const Json::parse_error& e) {
       throw FileFormatError(path + ": replay buffer description: " + e.what());
     }
   }

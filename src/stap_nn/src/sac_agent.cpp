@@ -2,7 +2,7 @@
 #include <limits>
 
 #include "stap_core/errors.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/sac.hpp"
 
 namespace stap::nn {
@@ -273,7 +273,7 @@ void save_sac_model(const std::string& stem, const SacAgent& agent, const SkillE
   s["log_std_max"] = agent.config().log_std_max;
   s["deterministic_action"] = "tanh(mu)";
   s["critic_aggregation"] = "min";
-  s["critic_clip"] = Json::array_of(std::vector<double>{0.0, 1.0});
+  s["critic_clip"] = std::vector<double>{0.0, 1.0};
   s["temperature"] = static_cast<double>(agent.temperature());
   m.settings = s;
   m.training = training;
@@ -285,15 +285,17 @@ ModelManifest load_sac_model(const std::string& stem, const SkillEnvironmentInfo
   const LoadedModel model = load_model(stem, sac_model_expectations(agent.config(), environment));
   const Json& s = model.manifest.settings;
   try {
-    const double lo = s.at("log_std_min").as_double(), hi = s.at("log_std_max").as_double();
+    const double lo = json_double(s.at("log_std_min")), hi = json_double(s.at("log_std_max"));
     if (lo != agent.config().log_std_min || hi != agent.config().log_std_max) {
       throw ModelMismatchError("model " + stem + " does not match this build: actor log sigma range: the file has [" +
                                std::to_string(lo) + ", " + std::to_string(hi) + "], this build expects [" +
                                std::to_string(agent.config().log_std_min) + ", " +
                                std::to_string(agent.config().log_std_max) + "]");
     }
-    if (const Json* t = s.find("temperature")) agent.set_log_temperature(std::log(static_cast<float>(t->as_double())));
-  } catch (const JsonError& e) {
+    if (s.contains("temperature")) {
+      agent.set_log_temperature(std::log(static_cast<float>(json_double(s.at("temperature")))));
+    }
+  } catch (const Json::exception& e) {
     throw FileFormatError(model_paths(stem).manifest + ": settings: " + e.what());
   }
   agent.actor().parameters() = model.network("actor").parameters();

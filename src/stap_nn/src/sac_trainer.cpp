@@ -6,7 +6,7 @@
 
 #include "stap_core/errors.hpp"
 #include "stap_nn/build_info.hpp"
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/sac.hpp"
 
 namespace stap::nn {
@@ -38,8 +38,8 @@ Json info_to_json(const SkillEnvironmentInfo& info) {
 
 Json to_json(const TrainingRecord& r) {
   Json j = Json::object();
-  j["step"] = Json(static_cast<long long>(r.step));
-  j["episodes"] = Json(static_cast<long long>(r.episodes));
+  j["step"] = static_cast<std::int64_t>(r.step);
+  j["episodes"] = static_cast<std::int64_t>(r.episodes);
   j["critic_loss"] = r.critic_loss;
   j["actor_loss"] = r.actor_loss;
   j["temperature"] = r.temperature;
@@ -51,20 +51,20 @@ Json to_json(const TrainingRecord& r) {
 
 TrainingRecord training_record_from_json(const Json& j) {
   TrainingRecord r;
-  r.step = j.at("step").as_int();
-  r.episodes = j.at("episodes").as_int();
-  r.critic_loss = j.at("critic_loss").as_double();
-  r.actor_loss = j.at("actor_loss").as_double();
-  r.temperature = j.at("temperature").as_double();
-  r.entropy = j.at("entropy").as_double();
-  r.q_mean = j.at("q_mean").as_double();
-  r.collect_success_rate = j.at("collect_success_rate").as_double();
+  r.step = json_int(j.at("step"));
+  r.episodes = json_int(j.at("episodes"));
+  r.critic_loss = json_double(j.at("critic_loss"));
+  r.actor_loss = json_double(j.at("actor_loss"));
+  r.temperature = json_double(j.at("temperature"));
+  r.entropy = json_double(j.at("entropy"));
+  r.q_mean = json_double(j.at("q_mean"));
+  r.collect_success_rate = json_double(j.at("collect_success_rate"));
   return r;
 }
 
 Json to_json(const EvaluationRecord& r) {
   Json j = Json::object();
-  j["step"] = Json(static_cast<long long>(r.step));
+  j["step"] = static_cast<std::int64_t>(r.step);
   j["episodes"] = r.episodes;
   j["success_rate"] = r.success_rate;
   j["mean_q"] = r.mean_q;
@@ -75,12 +75,12 @@ Json to_json(const EvaluationRecord& r) {
 
 EvaluationRecord evaluation_record_from_json(const Json& j) {
   EvaluationRecord r;
-  r.step = j.at("step").as_int();
-  r.episodes = static_cast<int>(j.at("episodes").as_int());
-  r.success_rate = j.at("success_rate").as_double();
-  r.mean_q = j.at("mean_q").as_double();
-  r.calibration_error = j.at("calibration_error").as_double();
-  r.brier = j.at("brier").as_double();
+  r.step = json_int(j.at("step"));
+  r.episodes = static_cast<int>(json_int(j.at("episodes")));
+  r.success_rate = json_double(j.at("success_rate"));
+  r.mean_q = json_double(j.at("mean_q"));
+  r.calibration_error = json_double(j.at("calibration_error"));
+  r.brier = json_double(j.at("brier"));
   return r;
 }
 
@@ -293,10 +293,10 @@ void SacTrainer::finish() {
   save_checkpoint();
   Json training = Json::object();
   training["config"] = config_to_json(config_);
-  training["seed"] = Json(static_cast<long long>(config_.seed));
-  training["steps"] = Json(static_cast<long long>(step_));
-  training["episodes"] = Json(static_cast<long long>(episodes_));
-  for (const auto& [key, value] : options_.training_notes.as_object()) training[key] = value;
+  training["seed"] = static_cast<std::int64_t>(config_.seed);
+  training["steps"] = static_cast<std::int64_t>(step_);
+  training["episodes"] = static_cast<std::int64_t>(episodes_);
+  for (const auto& [key, value] : json_object(options_.training_notes).items()) training[key] = value;
   Json metrics = Json::object();
   if (!evaluations_.empty()) metrics["evaluation"] = to_json(evaluations_.back());
   if (!training_log_.empty()) metrics["training"] = to_json(training_log_.back());
@@ -304,7 +304,7 @@ void SacTrainer::finish() {
   save_sac_model(model_stem(), *agent_, info_, training, metrics);
   if (options_.save_replay_buffer) {
     Json description = info_to_json(info_);
-    description["episodes"] = Json(static_cast<long long>(episodes_));
+    description["episodes"] = static_cast<std::int64_t>(episodes_);
     replay_.save(options_.output_directory + "/replay.safetensors", description);
   }
   report("done", 0, config_.train_steps, step_);
@@ -322,17 +322,17 @@ void SacTrainer::save_checkpoint() {
   add_vector("optimizer.actor.m", a.actor_optimizer().first_moment());
   add_vector("optimizer.actor.v", a.actor_optimizer().second_moment());
   Json optimizer_steps = Json::object();
-  optimizer_steps["actor"] = Json(static_cast<long long>(a.actor_optimizer().steps()));
+  optimizer_steps["actor"] = static_cast<std::int64_t>(a.actor_optimizer().steps());
   Json critic_steps = Json::array();
   for (int h = 0; h < a.num_critics(); ++h) {
     const std::string c = "critic." + std::to_string(h);
     add_vector(c + ".parameters", a.critic(h).parameters());
     add_vector("optimizer." + c + ".m", a.critic_optimizer(h).first_moment());
     add_vector("optimizer." + c + ".v", a.critic_optimizer(h).second_moment());
-    critic_steps.push_back(Json(static_cast<long long>(a.critic_optimizer(h).steps())));
+    critic_steps.push_back(static_cast<std::int64_t>(a.critic_optimizer(h).steps()));
   }
   optimizer_steps["critics"] = critic_steps;
-  optimizer_steps["temperature"] = Json(static_cast<long long>(a.temperature_optimizer().steps()));
+  optimizer_steps["temperature"] = static_cast<std::int64_t>(a.temperature_optimizer().steps());
   const float log_alpha = a.log_temperature();
   tensors.push_back({"log_temperature", DType::kF32, {1}, &log_alpha});
   add_vector("optimizer.temperature.m", a.temperature_optimizer().first_moment());
@@ -346,8 +346,8 @@ void SacTrainer::save_checkpoint() {
   meta["environment"] = info_to_json(info_).dump();
   meta["git_revision"] = build_git_revision();
   Json state = Json::object();
-  state["step"] = Json(static_cast<long long>(step_));
-  state["episodes"] = Json(static_cast<long long>(episodes_));
+  state["step"] = static_cast<std::int64_t>(step_);
+  state["episodes"] = static_cast<std::int64_t>(episodes_);
   state["warmup_done"] = warmup_done_;
   state["optimizer_steps"] = optimizer_steps;
   Json acc = Json::object();
@@ -357,8 +357,8 @@ void SacTrainer::save_checkpoint() {
   acc["entropy"] = accumulator_.entropy;
   acc["q_mean"] = accumulator_.q_mean;
   acc["successes"] = accumulator_.successes;
-  acc["updates"] = Json(static_cast<long long>(accumulator_.updates));
-  acc["collected"] = Json(static_cast<long long>(accumulator_.collected));
+  acc["updates"] = static_cast<std::int64_t>(accumulator_.updates);
+  acc["collected"] = static_cast<std::int64_t>(accumulator_.collected);
   state["accumulator"] = acc;
   meta["state"] = state.dump();
   meta["rng"] = rng_state(rng_);
@@ -380,7 +380,7 @@ bool SacTrainer::resume() {
   auto meta_json = [&](const std::string& key) {
     try {
       return Json::parse(file.metadata(key));
-    } catch (const JsonError& e) {
+    } catch (const Json::parse_error& e) {
       throw FileFormatError(path + ": metadata '" + key + "': " + e.what());
     }
   };
@@ -391,25 +391,29 @@ bool SacTrainer::resume() {
   // The run must be the same one.
   const Json saved = meta_json("config");
   const Json current = config_to_json(config_);
+  const Json saved_env = meta_json("environment");
+  const Json current_env = info_to_json(info_);
+  if (!saved.is_object() || !saved_env.is_object()) {
+    throw FileFormatError(path + ": metadata 'config' and 'environment' must be JSON objects");
+  }
   std::vector<std::string> diffs;
-  for (const auto& [key, value] : current.as_object()) {
+  for (const auto& [key, value] : current.items()) {
     if (kResumableKeys.count(key)) continue;
-    const Json* old = saved.find(key);
-    if (!old) {
+    const auto old = saved.find(key);
+    if (old == saved.end()) {
       diffs.push_back("'" + key + "' is missing from the checkpoint");
     } else if (*old != value) {
       diffs.push_back("'" + key + "' is " + old->dump() + " in the checkpoint, " + value.dump() + " now");
     }
   }
-  for (const auto& [key, value] : saved.as_object()) {
+  for (const auto& [key, value] : saved.items()) {
     if (!current.contains(key)) diffs.push_back("the checkpoint has unknown key '" + key + "'");
   }
-  const Json saved_env = meta_json("environment");
-  const Json current_env = info_to_json(info_);
-  for (const auto& [key, value] : current_env.as_object()) {
-    const Json* old = saved_env.find(key);
-    if (!old || *old != value) {
-      diffs.push_back("environment " + key + " is " + (old ? old->dump() : std::string("missing")) +
+  for (const auto& [key, value] : current_env.items()) {
+    const auto old = saved_env.find(key);
+    const bool missing = old == saved_env.end();
+    if (missing || *old != value) {
+      diffs.push_back("environment " + key + " is " + (missing ? std::string("missing") : old->dump()) +
                       " in the checkpoint, " + value.dump() + " now");
     }
   }
@@ -430,38 +434,40 @@ bool SacTrainer::resume() {
     const Json& steps = state.at("optimizer_steps");
     const Eigen::Index na = a.actor().num_parameters();
     a.actor().parameters() = read_vector("actor.parameters", na);
-    a.actor_optimizer().set_state(steps.at("actor").as_int(), read_vector("optimizer.actor.m", na),
+    a.actor_optimizer().set_state(json_int(steps.at("actor")), read_vector("optimizer.actor.m", na),
                                   read_vector("optimizer.actor.v", na));
     for (int h = 0; h < a.num_critics(); ++h) {
       const std::string c = "critic." + std::to_string(h);
       const Eigen::Index nc = a.critic(h).num_parameters();
       a.critic(h).parameters() = read_vector(c + ".parameters", nc);
-      a.critic_optimizer(h).set_state(steps.at("critics")[static_cast<std::size_t>(h)].as_int(),
+      a.critic_optimizer(h).set_state(json_int(steps.at("critics").at(static_cast<std::size_t>(h))),
                                       read_vector("optimizer." + c + ".m", nc), read_vector("optimizer." + c + ".v", nc));
     }
     a.set_log_temperature(read_vector("log_temperature", 1)[0]);
-    a.temperature_optimizer().set_state(steps.at("temperature").as_int(), read_vector("optimizer.temperature.m", 1),
+    a.temperature_optimizer().set_state(json_int(steps.at("temperature")), read_vector("optimizer.temperature.m", 1),
                                         read_vector("optimizer.temperature.v", 1));
     replay_ = ReplayBuffer::from_file(file, "replay.");
     set_rng_state(rng_, file.metadata("rng"));
-    step_ = state.at("step").as_int();
-    episodes_ = state.at("episodes").as_int();
-    warmup_done_ = state.at("warmup_done").as_bool();
+    step_ = json_int(state.at("step"));
+    episodes_ = json_int(state.at("episodes"));
+    warmup_done_ = state.at("warmup_done").get<bool>();
     const Json& acc = state.at("accumulator");
-    accumulator_.critic_loss = acc.at("critic_loss").as_double();
-    accumulator_.actor_loss = acc.at("actor_loss").as_double();
-    accumulator_.temperature = acc.at("temperature").as_double();
-    accumulator_.entropy = acc.at("entropy").as_double();
-    accumulator_.q_mean = acc.at("q_mean").as_double();
-    accumulator_.successes = acc.at("successes").as_double();
-    accumulator_.updates = acc.at("updates").as_int();
-    accumulator_.collected = acc.at("collected").as_int();
+    accumulator_.critic_loss = json_double(acc.at("critic_loss"));
+    accumulator_.actor_loss = json_double(acc.at("actor_loss"));
+    accumulator_.temperature = json_double(acc.at("temperature"));
+    accumulator_.entropy = json_double(acc.at("entropy"));
+    accumulator_.q_mean = json_double(acc.at("q_mean"));
+    accumulator_.successes = json_double(acc.at("successes"));
+    accumulator_.updates = json_int(acc.at("updates"));
+    accumulator_.collected = json_int(acc.at("collected"));
     const Json history = meta_json("history");
     training_log_.clear();
     evaluations_.clear();
-    for (const Json& r : history.at("train").as_array()) training_log_.push_back(training_record_from_json(r));
-    for (const Json& r : history.at("eval").as_array()) evaluations_.push_back(evaluation_record_from_json(r));
-  } catch (const std::invalid_argument& e) {  // JsonError, InvalidArgumentError from set_state/set_rng_state
+    for (const Json& r : json_array(history.at("train"))) training_log_.push_back(training_record_from_json(r));
+    for (const Json& r : json_array(history.at("eval"))) evaluations_.push_back(evaluation_record_from_json(r));
+  } catch (const Json::exception& e) {
+    throw FileFormatError(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {  // InvalidArgumentError from set_state/set_rng_state
     throw FileFormatError(path + ": " + e.what());
   }
   rewrite_csvs();

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "stap_core/errors.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "stap_nn writes tensors in host byte order and needs a little-endian machine"
@@ -81,11 +81,8 @@ std::string encode_safetensors_header(const std::vector<TensorView>& tensors,
     const std::uint64_t bytes = static_cast<std::uint64_t>(numel(t.shape)) * dtype_size(t.dtype);
     Json entry = Json::object();
     entry["dtype"] = dtype_name(t.dtype);
-    entry["shape"] = Json::array_of(t.shape);
-    Json offsets = Json::array();
-    offsets.push_back(Json(offset));
-    offsets.push_back(Json(offset + bytes));
-    entry["data_offsets"] = offsets;
+    entry["shape"] = t.shape;
+    entry["data_offsets"] = {offset, offset + bytes};
     header[t.name] = entry;
     offset += bytes;
   }
@@ -127,7 +124,7 @@ SafetensorsFile SafetensorsFile::parse(std::string bytes, const std::string& nam
   Json header;
   try {
     header = Json::parse(f.bytes_.substr(8, n));
-  } catch (const JsonError& e) {
+  } catch (const Json::parse_error& e) {
     throw fail(std::string("header: ") + e.what());
   }
   if (!header.is_object()) throw fail("header is not a JSON object");
@@ -135,25 +132,25 @@ SafetensorsFile SafetensorsFile::parse(std::string bytes, const std::string& nam
   const std::size_t data_size = f.bytes_.size() - f.data_start_;
   std::vector<std::pair<std::size_t, std::size_t>> ranges;
   try {
-    for (const auto& [key, value] : header.as_object()) {
+    for (const auto& [key, value] : header.items()) {
       if (key == "__metadata__") {
-        for (const auto& [mk, mv] : value.as_object()) {
+        for (const auto& [mk, mv] : json_object(value).items()) {
           if (!mv.is_string()) throw fail("metadata '" + mk + "' is not a string");
-          f.metadata_[mk] = mv.as_string();
+          f.metadata_[mk] = mv.get<std::string>();
         }
         continue;
       }
       Entry e;
-      if (!parse_dtype(value.at("dtype").as_string(), e.dtype)) {
-        throw fail("tensor '" + key + "' has unsupported dtype " + value.at("dtype").as_string());
+      const std::string dtype = value.at("dtype").get<std::string>();
+      if (!parse_dtype(dtype, e.dtype)) throw fail("tensor '" + key + "' has unsupported dtype " + dtype);
+      for (const Json& d : json_array(value.at("shape"))) {
+        const std::int64_t size = json_int(d);
+        if (size < 0) throw fail("tensor '" + key + "' has a negative dimension");
+        e.shape.push_back(size);
       }
-      for (const Json& d : value.at("shape").as_array()) {
-        if (d.as_int() < 0) throw fail("tensor '" + key + "' has a negative dimension");
-        e.shape.push_back(d.as_int());
-      }
-      const Json& offsets = value.at("data_offsets");
+      const Json& offsets = json_array(value.at("data_offsets"));
       if (offsets.size() != 2) throw fail("tensor '" + key + "': data_offsets must have two entries");
-      const std::int64_t b = offsets[0].as_int(), end = offsets[1].as_int();
+      const std::int64_t b = json_int(offsets[0]), end = json_int(offsets[1]);
       if (b < 0 || end < b || static_cast<std::uint64_t>(end) > data_size) {
         throw fail("tensor '" + key + "': data_offsets [" + std::to_string(b) + ", " + std::to_string(end) +
                    "] outside the data section of " + std::to_string(data_size) + " bytes");
@@ -169,7 +166,7 @@ SafetensorsFile SafetensorsFile::parse(std::string bytes, const std::string& nam
       f.entries_[key] = e;
       f.order_.push_back(key);
     }
-  } catch (const JsonError& e) {
+  } catch (const Json::exception& e) {
     throw fail(std::string("header: ") + e.what());
   }
   std::sort(ranges.begin(), ranges.end());

@@ -61,7 +61,7 @@ TEST(Dynamics, LearnsToyLinearSystem) {
   EXPECT_LT(m.position_error_median_m, 0.003);
   EXPECT_EQ(reports, 6);
   const LoadedModel model = load_model(dir + "/dynamics", dynamics_model_expectations(toy_info(), {32, 32}));
-  EXPECT_NEAR(model.manifest.metrics.at("holdout").at("position_error_median_m").as_double(),
+  EXPECT_NEAR(model.manifest.metrics.at("holdout").at("position_error_median_m").get<double>(),
               m.position_error_median_m, 1e-9);
   EXPECT_TRUE(std::filesystem::exists(dir + "/dynamics.train.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/dynamics.eval.csv"));

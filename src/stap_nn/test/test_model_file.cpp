@@ -144,8 +144,8 @@ TEST(ModelFile, SaveLoadRoundTripIsBitExact) {
   EXPECT_EQ(loaded.network("critic.0").parameters(), critic.parameters());
   EXPECT_EQ(loaded.network("critic.0").architecture(), critic_arch());
   EXPECT_EQ(loaded.manifest.skill, "pick");
-  EXPECT_EQ(loaded.manifest.training.at("seed").as_int(), 3);
-  EXPECT_EQ(loaded.manifest.metrics.at("success_rate").as_double(), 0.75);
+  EXPECT_EQ(loaded.manifest.training.at("seed").get<std::int64_t>(), 3);
+  EXPECT_EQ(loaded.manifest.metrics.at("success_rate").get<double>(), 0.75);
   EXPECT_FALSE(loaded.manifest.git_revision.empty());
   EXPECT_EQ(loaded.manifest.weights_file, "pick.safetensors");
   EXPECT_THROW(loaded.network("critic.1"), NotFoundError);

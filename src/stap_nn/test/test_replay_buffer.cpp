@@ -55,7 +55,7 @@ TEST(ReplayBuffer, SaveLoadIsBitExactWithTheRingState) {
   Json back_description;
   ReplayBuffer back = ReplayBuffer::load(path, &back_description);
   EXPECT_TRUE(back == b);
-  EXPECT_EQ(back_description.at("skill").as_string(), "pick");
+  EXPECT_EQ(back_description.at("skill").get<std::string>(), "pick");
   // Adding to both keeps them equal (the ring position came back too).
   back.add(make_transition(9));
   b.add(make_transition(9));

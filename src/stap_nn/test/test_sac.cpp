@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "stap_nn/json_archive.hpp"
+#include "stap_nn/json_config.hpp"
 #include "stap_nn/random.hpp"
 #include "stap_nn/sac.hpp"
 #include "stap_nn/squashed_gaussian.hpp"
@@ -213,7 +213,7 @@ TEST(SacConfig, LoadsFromYamlAndValidates) {
     EXPECT_EQ(e.key(), "batch_size");
   }
   EXPECT_THROW(config::load_config(YAML::Load("learning_rate: 0.1"), c), ConfigError);
-  EXPECT_EQ(config_to_json(c).at("batch_size").as_int(), 64);
+  EXPECT_EQ(config_to_json(c).at("batch_size").get<std::int64_t>(), 64);
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ TEST(SkillEvaluation, CountsEpisodesAndIsDeterministic) {
   for (const auto& [reason, count] : a.failures) failed += count;
   EXPECT_EQ(failed, static_cast<int>(std::lround((1 - a.success_rate) * 50))) << "every failure has a reason";
   const Json j = a.to_json();
-  EXPECT_EQ(j.at("planner_like").at("samples").as_int(), 50);
+  EXPECT_EQ(j.at("planner_like").at("samples").get<std::int64_t>(), 50);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "stap_core/environment.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/mlp.hpp"
 #include "stap_nn/model_file.hpp"
 #include "stap_nn/replay_buffer.hpp"

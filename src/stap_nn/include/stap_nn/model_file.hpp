@@ -21,7 +21,7 @@
 
 #include "stap_core/errors.hpp"
 #include "stap_core/normalization.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/mlp.hpp"
 
 namespace stap::nn {
@@ -38,7 +38,7 @@ struct NamedArchitecture {
 };
 
 Json to_json(const MlpArchitecture& architecture);
-/// @throws FileFormatError (via JsonError messages) for missing or malformed fields.
+/// @throws Json::exception (nlohmann) for missing or malformed fields.
 MlpArchitecture architecture_from_json(const Json& json);
 Json to_json(const NormalizationTable& table);
 NormalizationTable normalization_from_json(const Json& json);

@@ -13,7 +13,7 @@
 
 #include "stap_core/config.hpp"
 #include "stap_nn/adam.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/mlp.hpp"
 #include "stap_nn/random.hpp"
 #include "stap_nn/thread_pool.hpp"

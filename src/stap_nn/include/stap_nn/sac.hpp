@@ -23,7 +23,7 @@
 #include "stap_core/config.hpp"
 #include "stap_core/environment.hpp"
 #include "stap_nn/adam.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/mlp.hpp"
 #include "stap_nn/model_file.hpp"
 #include "stap_nn/random.hpp"

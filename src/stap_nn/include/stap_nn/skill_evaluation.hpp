@@ -18,7 +18,7 @@
 
 #include "stap_core/config.hpp"
 #include "stap_core/environment.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 #include "stap_nn/sac.hpp"
 
 namespace stap::nn {

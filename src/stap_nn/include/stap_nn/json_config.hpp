@@ -1,20 +1,21 @@
 #pragma once
 
 /// @file
-/// Config structs (stap_core/config.hpp's serialize visitor) as JSON, for manifests and checkpoints.
+/// Config structs (stap_core/config.hpp's serialize visitor) as JSON objects, in field order: the training
+/// config in manifests and the run identity that checkpoints compare on resumption.
 
-#include <array>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 #include "stap_core/config.hpp"
-#include "stap_nn/json.hpp"
+#include "stap_nn/json_values.hpp"
 
 namespace stap::nn {
 
 template <class T>
 Json config_to_json(const T& config);
+
+namespace detail {
 
 /// The serialize visitor that writes each field into a JSON object.
 class JsonConfigWriter {
@@ -36,7 +37,7 @@ class JsonConfigWriter {
     } else if constexpr (std::is_same_v<T, bool>) {
       return Json(value);
     } else if constexpr (std::is_integral_v<T>) {
-      return Json(static_cast<long long>(value));
+      return Json(static_cast<std::int64_t>(value));
     } else if constexpr (std::is_floating_point_v<T>) {
       return Json(static_cast<double>(value));
     } else {
@@ -48,10 +49,12 @@ class JsonConfigWriter {
   Json json_ = Json::object();
 };
 
+}  // namespace detail
+
 template <class T>
 Json config_to_json(const T& config) {
-  T copy = config;
-  JsonConfigWriter writer;
+  T copy = config;  // serialize() is non-const: the same visitor list reads and writes
+  detail::JsonConfigWriter writer;
   copy.serialize(writer);
   return writer.json();
 }
