@@ -6,6 +6,7 @@ find_package(stap_core REQUIRED)
 find_package(stap_motion REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(stap_cli REQUIRED)
 
 # cv::Mat and cv::Point appear in the public headers, so opencv_core is public; drawing and PNG encoding are not.
 file(GLOB STAP_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -17,7 +18,7 @@ stap_add_library(stap_render
 # `stap_render_demo OUTDIR`: a hand-built Hook Reach scene and a fake 4-step sequence, written as PNGs.
 stap_add_executable(stap_render_demo
   SOURCES demo/stap_render_demo.cpp
-  LIBS stap_render stap_motion::stap_motion)
+  LIBS stap_render stap_motion::stap_motion stap_cli::stap_cli)
 
 include(CTest)
 file(GLOB STAP_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)

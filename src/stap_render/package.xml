@@ -8,6 +8,7 @@
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
   <depend>stap_motion</depend>
+  <depend>stap_cli</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <test_depend>gtest</test_depend>

@@ -7,11 +7,12 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "stap_render/sequence.hpp"
 #include "stap_sim/heuristics.hpp"
 #include "stap_sim/scene_generator.hpp"
@@ -22,22 +23,6 @@
 namespace stap::apps {
 namespace {
 
-constexpr const char* kUsage = R"(usage: stap_sim run --task NAME [options]
-
-Generates the task's scene for the seed, executes its plan skeleton step by step and prints each outcome.
-
-options:
-  --task NAME        a task (or a path to a task .yaml file)
-  --seed N           scene seed (default 0); also seeds the simulator and the noisy actions
-  --actions KIND     heuristic (default): the reference heuristics; noisy: the training sampler (heuristic +
-                     N(0, 0.05) with p 0.9, uniform with p 0.1); or a YAML file with one list of 4 normalised
-                     numbers per step, e.g. [[0, 0, 0, 0], [0.1, -0.5, 0, 0.3]]
-  --render DIR       write DIR/<task>_seed<N>_00.png (the initial scene), one PNG per executed step and
-                     DIR/<task>_seed<N>_overview.png
-  --tasks-dir DIR    where the task files are (default: $STAP_TASKS_DIR, then the installed tasks)
-  --help             this text
-)";
-
 struct Options {
   std::string task;
   std::uint64_t seed = 0;
@@ -46,36 +31,21 @@ struct Options {
   std::string tasks_dir;
 };
 
-Options parse(const std::vector<std::string>& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--task") o.task = option_value(args, i);
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_count(a, option_value(args, i)));
-    else if (a == "--actions") o.actions = option_value(args, i);
-    else if (a == "--render") o.render_dir = option_value(args, i);
-    else if (a == "--tasks-dir") o.tasks_dir = option_value(args, i);
-    else throw UsageError("unknown option '" + a + "'");
-  }
-  if (o.task.empty()) throw UsageError("--task NAME is required");
-  return o;
-}
-
 // Actions given in a file: one 4-vector per skeleton step.
 std::vector<sim::Action> read_actions(const std::string& file, std::size_t steps) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::Exception& e) {
-    throw UsageError("--actions: cannot read '" + file + "': " + e.what());
+    throw cli::UsageError("--actions: cannot read '" + file + "': " + e.what());
   }
   if (!root.IsSequence() || root.size() != steps) {
-    throw UsageError("--actions " + file + ": expected a list of " + std::to_string(steps) + " actions");
+    throw cli::UsageError("--actions " + file + ": expected a list of " + std::to_string(steps) + " actions");
   }
   std::vector<sim::Action> actions;
   for (std::size_t i = 0; i < steps; ++i) {
     if (!root[i].IsSequence() || root[i].size() != 4) {
-      throw UsageError("--actions " + file + ": step " + std::to_string(i + 1) + " is not a list of 4 numbers");
+      throw cli::UsageError("--actions " + file + ": step " + std::to_string(i + 1) + " is not a list of 4 numbers");
     }
     sim::Action action{};
     for (int j = 0; j < 4; ++j) action[j] = root[i][j].as<double>();
@@ -141,8 +111,26 @@ int run(const Options& o) {
 
 }  // namespace
 
-int run_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_sim run", kUsage, args, [&] { return run(parse(args)); });
+void add_run_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c = program.subcommand("run", "execute a task's skeleton in the simulator, print each step and render it");
+  c.option("--task", o->task, "a task (or a path to a task .yaml file)").required().value_name("NAME");
+  c.seed(o->seed, "scene seed; also seeds the simulator and the noisy actions");
+  c.option("--actions", o->actions,
+           "heuristic: the reference heuristics; noisy: the training sampler (heuristic + N(0, 0.05) with p 0.9, "
+           "uniform with p 0.1); or a YAML file with one list of 4 normalised numbers per step, e.g. "
+           "[[0, 0, 0, 0], [0.1, -0.5, 0, 0.3]]")
+      .value_name("KIND|FILE");
+  c.option("--render", o->render_dir,
+           "write DIR/<task>_seed<N>_00.png (the initial scene), one PNG per executed step and "
+           "DIR/<task>_seed<N>_overview.png (empty: no pictures)")
+      .value_name("DIR");
+  c.option("--tasks-dir", o->tasks_dir, "where the task files are (empty: $STAP_TASKS_DIR, then the installed tasks)")
+      .value_name("DIR");
+  c.footer("Generates the task's scene for the seed, executes its plan skeleton step by step and prints each "
+           "outcome;\nstops at the first failed step. Exit status 0 when the run completed (whether or not the "
+           "task succeeded),\n1 for errors, 2 for bad usage.");
+  c.action([o] { return run(*o); });
 }
 
 }  // namespace stap::apps

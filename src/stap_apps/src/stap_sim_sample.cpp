@@ -7,10 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "stap_sim/scene_generator.hpp"
 #include "stap_sim/task_spec.hpp"
 #include "stap_sim_commands.hpp"
@@ -18,57 +19,23 @@
 namespace stap::apps {
 namespace {
 
-constexpr const char* kUsage = R"(usage: stap_sim sample (--task NAME ... | --all) [options]
-
-Generates a scene for every seed of the range with the task's initial-state predicates satisfied (seeded
+constexpr const char* kAbout = R"(Generates a scene for every seed of the range with the task's initial-state predicates satisfied (seeded
 rejection sampling, settled in the simulator) and prints per task: seeds that succeeded, scenes per second,
-the rejection rate (rejected attempts / attempts) and the rejections per predicate.
+the rejection rate (rejected attempts / attempts) and the rejections per predicate.)";
 
-options:
-  --task NAME        a task or training distribution (repeatable); NAME may also be a path to a .yaml file
-  --all              every task file of the tasks directory
-  --seeds A:B        seeds A to B-1 (default 0:100); N alone is seed N
-  --tasks-dir DIR    where the task files are (default: $STAP_TASKS_DIR, the installed
-                     share/stap_sim/tasks, then the source tree's config/tasks)
-  --max-attempts N   attempts per seed before it fails (default 500)
-  --home-start       start the arm at home instead of a random top-down pose
-  --no-settle        geometric sampling only: no physics settling and no physical checks
-  --verbose          one line per seed (attempts, variant, objects) and the rejections per grounded predicate
-  --help             this text
-
-Exit status: 0 when every seed of every task gave a scene, 1 otherwise (or when a task cannot be loaded),
-2 for bad usage.
-)";
+constexpr const char* kExitStatus = R"(Exit status: 0 when every seed of every task gave a scene, 1 otherwise (or when a task cannot be loaded),
+2 for bad usage.)";
 
 struct Options {
   std::vector<std::string> tasks;
   bool all = false;
-  SeedRange seeds{0, 100};
+  cli::SeedRange seeds{0, 100};
   std::string tasks_dir;
-  long max_attempts = -1;
+  int max_attempts = sim::SceneGeneratorOptions{}.max_attempts;
   bool home_start = false;
   bool no_settle = false;
   bool verbose = false;
 };
-
-Options parse(const std::vector<std::string>& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--task") o.tasks.push_back(option_value(args, i));
-    else if (a == "--all") o.all = true;
-    else if (a == "--seeds") o.seeds = parse_seed_range(option_value(args, i));
-    else if (a == "--tasks-dir") o.tasks_dir = option_value(args, i);
-    else if (a == "--max-attempts") o.max_attempts = parse_count(a, option_value(args, i));
-    else if (a == "--home-start") o.home_start = true;
-    else if (a == "--no-settle") o.no_settle = true;
-    else if (a == "--verbose" || a == "-v") o.verbose = true;
-    else throw UsageError("unknown option '" + a + "'");
-  }
-  if (o.all == !o.tasks.empty()) throw UsageError("give --task NAME (one or more) or --all");
-  if (o.max_attempts == 0) throw UsageError("--max-attempts must be at least 1");
-  return o;
-}
 
 std::string counts_text(const sim::RejectionCounts& counts) {
   std::vector<std::pair<std::string, long>> ranked(counts.begin(), counts.end());
@@ -87,7 +54,7 @@ struct TaskReport {
 
 TaskReport run_task(const sim::TaskSpec& spec, const Options& o) {
   sim::SceneGeneratorOptions options;
-  if (o.max_attempts > 0) options.max_attempts = static_cast<int>(o.max_attempts);
+  options.max_attempts = o.max_attempts;
   options.random_robot_start = !o.home_start;
   options.settle = !o.no_settle;
   sim::SceneGenerator generator(spec, options);
@@ -129,20 +96,8 @@ void print_report(const TaskReport& r, bool verbose) {
   std::fflush(stdout);
 }
 
-}  // namespace
-
-int sample_command(const std::vector<std::string>& args) {
-  if (std::find(args.begin(), args.end(), "--help") != args.end() || std::find(args.begin(), args.end(), "-h") != args.end()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  Options o;
-  try {
-    o = parse(args);
-  } catch (const UsageError& e) {
-    std::cerr << "stap_sim sample: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
+int sample(const Options& o) {
+  if (o.all == !o.tasks.empty()) throw cli::UsageError("give --task NAME (one or more) or --all");
   std::vector<sim::TaskSpec> specs;
   try {
     const std::filesystem::path dir = o.tasks_dir.empty() ? std::filesystem::path() : std::filesystem::path(o.tasks_dir);
@@ -154,7 +109,7 @@ int sample_command(const std::vector<std::string>& args) {
     }
   } catch (const std::exception& e) {
     std::cerr << "stap_sim sample: " << e.what() << "\n";
-    return 1;
+    return cli::kExitFailure;
   }
   std::printf("seeds %llu:%llu (%llu per task)%s%s\n", static_cast<unsigned long long>(o.seeds.first),
               static_cast<unsigned long long>(o.seeds.last), static_cast<unsigned long long>(o.seeds.size()),
@@ -180,9 +135,32 @@ int sample_command(const std::vector<std::string>& args) {
   if (specs.size() > 1) print_report(total, false);
   if (failed_tasks > 0) {
     std::printf("%ld of %zu tasks had failing seeds\n", failed_tasks, specs.size());
-    return 1;
+    return cli::kExitFailure;
   }
-  return 0;
+  return cli::kExitSuccess;
+}
+
+}  // namespace
+
+void add_sample_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c =
+      program.subcommand("sample", "generate scenes for tasks over a seed range; report rates and rejections");
+  c.option("--task", o->tasks, "a task or training distribution (repeatable); or a path to a .yaml file")
+      .value_name("NAME");
+  c.flag("--all", o->all, "every task file of the tasks directory");
+  c.seeds(o->seeds, "seeds A to B-1; N alone is seed N");
+  c.option("--tasks-dir", o->tasks_dir,
+           "where the task files are (empty: $STAP_TASKS_DIR, the installed share/stap_sim/tasks, then the source "
+           "tree's config/tasks)")
+      .value_name("DIR");
+  c.option("--max-attempts", o->max_attempts, "attempts per seed before it fails").range(1, 1000000);
+  c.flag("--home-start", o->home_start, "start the arm at home instead of a random top-down pose");
+  c.flag("--no-settle", o->no_settle, "geometric sampling only: no physics settling and no physical checks");
+  c.flag("-v,--verbose", o->verbose,
+         "one line per seed (attempts, variant, objects) and the rejections per grounded predicate");
+  c.footer(std::string(kAbout) + "\n\n" + kExitStatus);
+  c.action([o] { return sample(*o); });
 }
 
 }  // namespace stap::apps

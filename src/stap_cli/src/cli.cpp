@@ -41,7 +41,8 @@ bool all_digits(const std::string& s) {
 
 std::string number_text(double x) {
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%g", x);
+  // Whole numbers as integers ("1000000", not "1e+06"), others as short decimals.
+  std::snprintf(buffer, sizeof(buffer), x == static_cast<double>(static_cast<long long>(x)) ? "%.0f" : "%g", x);
   return buffer;
 }
 

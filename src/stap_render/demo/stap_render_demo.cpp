@@ -1,4 +1,4 @@
-// stap_render_demo OUTDIR
+// stap_render_demo OUTDIR  (--help for the options)
 //
 // Draws a hand-built Hook Reach 1 scene (table; rack at (0.44, −0.33) with yaw π/2; hook at (0.45, −0.15);
 // blue_box beyond the workspace at (0.75, 0.05)) and a fake run of its skeleton
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "stap_cli/this_build.hpp"
 #include "stap_core/geometry.hpp"
 #include "stap_core/snapshot.hpp"
 #include "stap_motion/inverse_kinematics.hpp"
@@ -97,13 +98,7 @@ std::string vector_text(const std::vector<double>& a) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: stap_render_demo OUTDIR\n"
-                 "  writes a Hook Reach scene and a fake 4-step sequence (last step failed) as PNG files\n";
-    return 2;
-  }
-  const std::string out = argv[1];
+int render_demo(const std::string& out) {
   try {
     namespace render = stap::render;
     WorldSnapshot state;
@@ -205,4 +200,14 @@ int main(int argc, char** argv) {
     std::cerr << "stap_render_demo: " << e.what() << "\n";
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  std::string out;
+  stap::cli::Program program(
+      "stap_render_demo", "Writes a hand-built Hook Reach scene and a fake 4-step sequence (last step failed) as PNGs.",
+      STAP_THIS_BUILD);
+  program.option("OUTDIR", out, "directory for the PNG files (created when missing)").required();
+  program.action([&] { return render_demo(out); });
+  return program.run(argc, argv);
 }
