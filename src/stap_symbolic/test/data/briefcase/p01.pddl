@@ -1,0 +1,5 @@
+(define (problem briefcase-2)
+  (:domain briefcase)
+  (:objects home office - location paycheck dictionary - portable)
+  (:init (at briefcase home) (at paycheck home) (at dictionary home))
+  (:goal (and (at briefcase office) (at dictionary office) (at paycheck home))))

@@ -1,0 +1,6 @@
+(define (problem ferry-2x3)
+  (:domain ferry)
+  (:objects l1 l2 l3 c1 c2)
+  (:init (place l1) (place l2) (place l3) (car c1) (car c2)
+         (at-ferry l1) (empty-ferry) (at c1 l1) (at c2 l2))
+  (:goal (and (at c1 l3) (at c2 l1))))

@@ -1,0 +1,6 @@
+(define (problem miconic-2x3)
+  (:domain miconic)
+  (:objects p1 p2 - passenger f0 f1 f2 - floor)
+  (:init (above f0 f1) (above f0 f2) (above f1 f2) (lift-at f0)
+         (origin p1 f1) (destin p1 f0) (origin p2 f0) (destin p2 f2))
+  (:goal (and (served p1) (served p2))))

@@ -1,0 +1,6 @@
+(define (problem miconic-3x4)
+  (:domain miconic)
+  (:objects p1 p2 p3 - passenger f0 f1 f2 f3 - floor)
+  (:init (above f0 f1) (above f0 f2) (above f0 f3) (above f1 f2) (above f1 f3) (above f2 f3) (lift-at f1)
+         (origin p1 f3) (destin p1 f0) (origin p2 f0) (destin p2 f2) (origin p3 f2) (destin p3 f3))
+  (:goal (and (served p1) (served p2) (served p3))))

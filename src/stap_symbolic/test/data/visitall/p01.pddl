@@ -1,0 +1,10 @@
+; A 2 x 3 grid from a corner.
+(define (problem visitall-2x3)
+  (:domain visitall)
+  (:objects c00 c01 c02 c10 c11 c12 - place)
+  (:init (at-robot c00) (visited c00)
+         (connected c00 c01) (connected c01 c00) (connected c01 c02) (connected c02 c01)
+         (connected c10 c11) (connected c11 c10) (connected c11 c12) (connected c12 c11)
+         (connected c00 c10) (connected c10 c00) (connected c01 c11) (connected c11 c01)
+         (connected c02 c12) (connected c12 c02))
+  (:goal (and (visited c00) (visited c01) (visited c02) (visited c10) (visited c11) (visited c12))))
