@@ -1,0 +1,40 @@
+// stap_data: labelled-execution datasets of the primitives (issue "The dataset pipeline").
+//
+//   stap_data generate PRIMITIVE [--out DIR] [--shards A:B] [--shard-size N] [--workers N] ...
+//   stap_data summary PRIMITIVE [--data DIR] [--verify]
+
+#include "stap_cli/this_build.hpp"
+#include "stap_data_commands.hpp"
+
+int main(int argc, char** argv) {
+  using stap::apps::DataGenerateOptions;
+  using stap::apps::DataSummaryOptions;
+  stap::cli::Program program("stap_data", "Labelled-execution datasets of the primitives.", STAP_THIS_BUILD);
+  const std::vector<std::string> primitives{"pick", "place", "pull", "push"};
+
+  DataGenerateOptions g;
+  stap::cli::Command& generate = program.subcommand(
+      "generate", "execute sampled calls in the simulator and write balanced shards (resumable)");
+  generate.option("primitive", g.primitive, "pick, place, pull or push").required().choices(primitives);
+  generate.out(g.out, "data directory: shards go to DIR/PRIMITIVE/");
+  generate.option("--shards", g.shards, "shard indices A:B (A to B-1)");
+  generate.option("--shard-size", g.shard_size, "kept samples per shard (reference: 50000)").range(1, 1e7);
+  generate.option("--max-failure-fraction", g.max_failure_fraction,
+                  "share of a shard that may be failures; later failures are dropped").range(0, 1);
+  generate.seed(g.seed, "dataset seed (shard k hashes it with k)");
+  generate.option("--workers", g.workers, "worker processes (one shard each at a time)").range(1, 64);
+  generate.option("--config", g.config, "YAML file of generator settings (keys as in the shard manifests)")
+      .existing_file();
+  generate.option("--set", g.set, "KEY=VALUE of a generator setting, e.g. scene.max_attempts=200 (repeatable)");
+  generate.quiet(g.quiet);
+  generate.action([&] { return stap::apps::data_generate(g); });
+
+  DataSummaryOptions s;
+  stap::cli::Command& summary =
+      program.subcommand("summary", "per call type: executions, success rate, failure reasons");
+  summary.option("primitive", s.primitive, "pick, place, pull or push").required().choices(primitives);
+  summary.option("--data", s.data, "data directory (holds PRIMITIVE/shard_*)");
+  summary.flag("--verify", s.verify, "read every shard in full (checksums, labels) and name any bad file");
+  summary.action([&] { return stap::apps::data_summary(s); });
+  return program.run(argc, argv);
+}
