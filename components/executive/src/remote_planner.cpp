@@ -46,7 +46,8 @@ planning::PlanResult RemotePlanner::plan(const planning::PlanningProblem& proble
   request.skeleton(planner_server::to_message(planner_server::skeleton_of(problem)));
   request.method(options_.method);
   request.preset(options_.preset);
-  request.sample_budget(options_.sample_budget);
+  // The caller's budget wins over the options' default (0: the preset's).
+  request.sample_budget(termination.has_sample_budget() ? termination.sample_budget() : options_.sample_budget);
   request.seed(seed);
   double timeout = options_.timeout_s;
   if (std::isfinite(termination.time_limit_s())) {

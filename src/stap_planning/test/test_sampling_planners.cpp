@@ -102,7 +102,10 @@ TEST(SamplingPlanners, SampleBudgetAndTimeLimitStopEarlyWithTheBestPlanSoFar) {
   config.samples = 1000;
   CemPlanner planner("policy_cem", models, config);
   PlanningTermination budget;
+  EXPECT_FALSE(budget.has_sample_budget());
   budget.sample_budget(1500);
+  EXPECT_TRUE(budget.has_sample_budget());
+  EXPECT_EQ(budget.sample_budget(), 1500);
   const PlanResult r = planner.plan(toy_problem(), budget, 1);
   EXPECT_EQ(r.status, PlanStatus::kTimeLimit);
   EXPECT_TRUE(r.has_plan());

@@ -34,6 +34,9 @@ class PlanningTermination {
   }
   double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   double time_limit_s() const { return time_limit_s_; }
+  /// The sample budget; the largest long long when none was set.
+  long long sample_budget() const { return sample_budget_; }
+  bool has_sample_budget() const { return sample_budget_ != std::numeric_limits<long long>::max(); }
 
  private:
   Clock::time_point start_;
