@@ -3,6 +3,8 @@
 #
 #   launch_scripts/bench.sh [FILTER]      FILTER: a substring of the benchmark binary names, e.g. service
 #                                         (planning: bench_planning, the time of the first full plan)
+#                                         (symbolic: bench_symbolic, PDDL parse + ground + enumerate of the
+#                                         TAMP problems, target <= 10 ms; A* on a logistics problem)
 #
 # Each binary prints its table and writes bench_results/<name>.json.
 #
