@@ -71,7 +71,74 @@ void draw_panel(cv::Mat& img, const Panel& panel, const std::string& y_label, co
   }
 }
 
+void write_png(const std::string& path, const cv::Mat& img) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png)) throw nn::FileFormatError("cannot encode " + path);
+  nn::write_file_atomically(path, std::string(png.begin(), png.end()));
+}
+
+// A finite value range of the series' points, padded; [0, 1] when there is none.
+std::pair<double, double> value_range(const std::vector<Series>& series) {
+  double lo = 1e300, hi = -1e300;
+  for (const Series& s : series) {
+    for (const auto& p : s.points) {
+      if (std::isfinite(p.y)) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    }
+  }
+  if (lo > hi) return {0.0, 1.0};
+  if (hi - lo < 1e-9) return {lo - 0.5, hi + 0.5};
+  return {std::min(0.0, lo), hi + 0.05 * (hi - lo)};
+}
+
+// Two panels over training steps: `top` on [0, 1], `bottom` on its own range.
+void write_two_panels(const std::string& path, const std::string& title, double x_max, const std::string& top_label,
+                      const std::vector<Series>& top, const std::string& bottom_label,
+                      const std::vector<Series>& bottom) {
+  cv::Mat img(560, 900, CV_8UC3, cv::Scalar(255, 255, 255));
+  put(img, title, {70, 24}, 0.6);
+  const auto [lo, hi] = value_range(bottom);
+  draw_panel(img, Panel{cv::Rect(70, 40, 800, 300), std::max(x_max, 1.0), 0.0, 1.0}, top_label, top);
+  draw_panel(img, Panel{cv::Rect(70, 380, 800, 140), std::max(x_max, 1.0), lo, hi}, bottom_label, bottom);
+  put(img, "training step", {420, 552});
+  write_png(path, img);
+}
+
 }  // namespace
+
+void write_critic_curves(const std::string& path, const std::string& title,
+                         const std::vector<nn::CriticEvaluationRecord>& records) {
+  Series auroc{"validation AUROC (min Q)", cv::Scalar(40, 160, 40), {}};
+  Series ece{"validation ECE (min Q)", cv::Scalar(40, 40, 210), {}};
+  Series train{"train loss (MSE per head)", cv::Scalar(200, 140, 60), {}};
+  Series validation{"validation loss", cv::Scalar(160, 60, 160), {}};
+  double x_max = 1;
+  for (const auto& r : records) {
+    const double x = static_cast<double>(r.step);
+    x_max = std::max(x_max, x);
+    auroc.points.emplace_back(x, r.validation_auroc);
+    ece.points.emplace_back(x, r.validation_ece);
+    if (std::isfinite(r.train_loss)) train.points.emplace_back(x, r.train_loss);
+    validation.points.emplace_back(x, r.validation_loss);
+  }
+  write_two_panels(path, title, x_max, "AUROC / ECE", {auroc, ece}, "loss", {train, validation});
+}
+
+void write_actor_curves(const std::string& path, const std::string& title,
+                        const std::vector<nn::ActorEvaluationRecord>& records, double target_entropy) {
+  Series validation_q{"validation min Q at tanh(mu)", cv::Scalar(40, 160, 40), {}};
+  Series train_q{"train min Q at sampled actions", cv::Scalar(200, 140, 60), {}};
+  Series entropy{"entropy", cv::Scalar(160, 60, 160), {}};
+  Series target{"target entropy", cv::Scalar(150, 150, 150), {}};
+  double x_max = 1;
+  for (const auto& r : records) {
+    const double x = static_cast<double>(r.step);
+    x_max = std::max(x_max, x);
+    validation_q.points.emplace_back(x, r.validation_q);
+    if (r.step > 0) train_q.points.emplace_back(x, r.train_q), entropy.points.emplace_back(x, r.entropy);
+    target.points.emplace_back(x, target_entropy);
+  }
+  write_two_panels(path, title, x_max, "Q", {validation_q, train_q}, "entropy", {entropy, target});
+}
 
 void write_learning_curves(const std::string& path, const std::string& title,
                            const std::vector<nn::TrainingRecord>& training,
