@@ -9,6 +9,7 @@
 #                   held-out and config/tasks/ood/ood_<skill>.yaml scenes) in the manifest's metrics.
 #
 #   launch_scripts/train.sh [SKILL...] [-- stap_train skill options...]
+#   launch_scripts/train.sh --pipeline dataset [PRIMITIVE...]   (the dataset pipeline: dataset_pipeline.sh)
 #
 # Examples: launch_scripts/train.sh                        (all four skills, the shipped configuration)
 #           launch_scripts/train.sh pull push              (only these)
@@ -25,6 +26,13 @@
 # STAP_MODELS_DIR (default models/) is where the library is installed; STAP_DYNAMICS_ARGS and
 # STAP_ENSEMBLE_ARGS add options to those stages (e.g. STAP_ENSEMBLE_ARGS="--members 2 --ood-episodes 100").
 set -euo pipefail
+if [ "${1:-}" = "--pipeline" ]; then
+  case "${2:-}" in
+    dataset) shift 2; exec "$(dirname "$0")/dataset_pipeline.sh" "$@" ;;
+    sac) shift 2 ;;
+    *) echo "[train.sh] error: --pipeline takes 'sac' (default) or 'dataset'" >&2; exit 2 ;;
+  esac
+fi
 . "$(dirname "$0")/common.sh"
 stap_source_workspace
 

@@ -171,6 +171,8 @@ int data_generate(const DataGenerateOptions& o) {
       calls["dropped_failures"] = result.progress.dropped_failures;
       calls["scene_failures"] = result.progress.scene_failures;
       calls["seconds"] = result.progress.seconds;
+      calls["scene_seconds"] = result.progress.scene_seconds;
+      calls["execute_seconds"] = result.progress.execute_seconds;
       calls["calls"] = data::call_statistics_json(result);
       // The statistics first, the shard (its manifest last) after: a complete shard always has them.
       write_text_atomically(calls_file(stem), calls.dump(1) + "\n");

@@ -130,6 +130,7 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     CallStatistics& stats = shard.calls[call];
     ++stats.executions;
 
+    const auto scene_start = Clock::now();
     sim::SceneGenerator& generator = generator_for(call);
     std::optional<sim::GeneratedScene> scene;
     std::uint64_t scene_seed = seed;
@@ -140,6 +141,8 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
       } catch (const sim::SceneGenerationError&) {
       }
     }
+    const auto execute_start = Clock::now();
+    p.scene_seconds += std::chrono::duration<double>(execute_start - scene_start).count();
     if (!scene) {
       ++p.scene_failures;
       ++stats.scene_failures;
@@ -158,6 +161,7 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     simulator.restore(state);
     simulator.set_seed(scene_seed);
     const sim::PrimitiveResult result = simulator.execute(sim::PrimitiveCall{config_.primitive, action.args, a});
+    p.execute_seconds += std::chrono::duration<double>(Clock::now() - execute_start).count();
     const bool success = result.success();
     if (success) {
       ++stats.successes;

@@ -81,6 +81,8 @@ struct ShardProgress {
   long dropped_failures = 0;  ///< failures dropped by the balance rule
   long scene_failures = 0;    ///< executions skipped because no scene could be generated
   double seconds = 0.0;
+  double scene_seconds = 0.0;    ///< of which sampling and settling scenes
+  double execute_seconds = 0.0;  ///< of which executing the primitives
 };
 
 /// What one call type did over a shard (every execution, the dropped failures included).
