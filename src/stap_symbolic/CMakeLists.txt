@@ -3,7 +3,7 @@ project(stap_symbolic VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
-find_package(CLI11 REQUIRED)
+find_package(stap_cli REQUIRED)
 
 # PDDL parsing, grounding, skeleton enumeration, search and validation. No DDS: planners link it directly.
 file(GLOB STAP_SYMBOLIC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -13,7 +13,7 @@ stap_add_library(stap_symbolic
 
 stap_add_executable(stap_symbolic_cli
   SOURCES app/stap_symbolic_main.cpp
-  LIBS stap_symbolic CLI11::CLI11)
+  LIBS stap_symbolic stap_cli::stap_cli)
 set_target_properties(stap_symbolic_cli PROPERTIES OUTPUT_NAME stap_symbolic)
 
 # The test data (domains, problems, expected results) are read from the source tree.

@@ -7,7 +7,7 @@
   <license>Apache-2.0</license>
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
-  <depend>libcli11-dev</depend>
+  <depend>stap_cli</depend>
   <test_depend>gtest</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
   <export><build_type>cmake</build_type></export>

@@ -1,13 +1,13 @@
 // stap_symbolic enumerate|plan|validate --domain D --problem P ...: the PDDL task planner from the shell.
 // Exit status: 0 found (a skeleton, a plan, a valid plan), 1 none (or an invalid plan), 2 bad input.
-#include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
+#include "stap_cli/this_build.hpp"
 #include "stap_symbolic/enumerator.hpp"
 #include "stap_symbolic/parser.hpp"
 #include "stap_symbolic/search.hpp"
@@ -30,20 +30,20 @@ GroundTask load(const Inputs& in) {
   return ground(d, p);
 }
 
-int enumerate(const Inputs& in, const EnumeratorOptions& options, std::size_t max_skeletons) {
+int enumerate(const Inputs& in, const EnumeratorOptions& options, std::uint64_t max_skeletons) {
   auto start = Clock::now();
   GroundTask task = load(in);
   SkeletonEnumerator enumerator(task, options);
   std::vector<int> skeleton;
-  std::size_t count = 0;
+  std::uint64_t count = 0;
   EnumerationStatus status = EnumerationStatus::Found;
   while ((max_skeletons == 0 || count < max_skeletons) &&
          (status = enumerator.next(skeleton)) == EnumerationStatus::Found) {
-    std::printf("skeleton %zu (%zu actions):\n", ++count, skeleton.size());
+    std::printf("skeleton %llu (%zu actions):\n", static_cast<unsigned long long>(++count), skeleton.size());
     for (int a : skeleton) std::printf("  %s\n", task.action_name(a).c_str());
   }
   const char* why = status == EnumerationStatus::Found ? "stopped at --max-skeletons" : to_string(status);
-  std::printf("; %zu skeleton(s) of at most %d actions (%s), %zu nodes, %.2f ms\n", count, options.max_depth, why,
+  std::printf("; %llu skeleton(s) of at most %d actions (%s), %zu nodes, %.2f ms\n", static_cast<unsigned long long>(count), options.max_depth, why,
               enumerator.generated(), ms_since(start));
   return count > 0 ? 0 : 1;
 }
@@ -76,54 +76,54 @@ int validate_file(const Inputs& in, const std::string& plan_path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"PDDL task planning for STAP: plan skeletons (the reference's enumeration), single plans, validation"};
-  app.set_version_flag("--version", "stap_symbolic 0.1.0");
-  app.require_subcommand(1);
-  app.option_defaults()->always_capture_default();
+/// Runs a command body: the library's typed errors (bad PDDL, a bad plan file) are bad input, exit 2.
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const stap::InvalidArgumentError& e) {
+    std::cerr << "stap_symbolic: " << e.what() << "\n";
+    return stap::cli::kExitUsage;
+  }
+}
 
+int main(int argc, char** argv) {
+  stap::cli::Program program("stap_symbolic",
+                             "PDDL task planning for STAP: plan skeletons (the reference's enumeration), single plans, "
+                             "validation. Exit status: 0 found, 1 none, 2 bad input.",
+                             STAP_THIS_BUILD);
   Inputs in;
-  auto add_inputs = [&](CLI::App* sub) {
-    sub->add_option("--domain", in.domain, "PDDL domain file")->required()->check(CLI::ExistingFile);
-    sub->add_option("--problem", in.problem, "PDDL problem file")->required()->check(CLI::ExistingFile);
+  auto add_inputs = [&](stap::cli::Command& c) {
+    c.option("--domain", in.domain, "PDDL domain file").required().existing_file();
+    c.option("--problem", in.problem, "PDDL problem file").required().existing_file();
   };
 
   EnumeratorOptions enum_options;
-  std::size_t max_skeletons = 0;
-  CLI::App* enumerate_cmd = app.add_subcommand("enumerate", "every loopless skeleton reaching the goal, shortest first");
+  std::uint64_t max_skeletons = 0;
+  stap::cli::Command& enumerate_cmd =
+      program.subcommand("enumerate", "every loopless skeleton reaching the goal, shortest first");
   add_inputs(enumerate_cmd);
-  enumerate_cmd->add_option("--max-depth", enum_options.max_depth, "at most this many actions")->check(CLI::NonNegativeNumber);
-  enumerate_cmd->add_option("--timeout", enum_options.timeout_s, "seconds per skeleton (0: none)")->check(CLI::NonNegativeNumber);
-  enumerate_cmd->add_option("--deadline", enum_options.deadline_s, "seconds in all (0: none)")->check(CLI::NonNegativeNumber);
-  enumerate_cmd->add_option("--max-skeletons", max_skeletons, "stop after this many (0: all)");
+  enumerate_cmd.option("--max-depth", enum_options.max_depth, "at most this many actions").range(0, 1000);
+  enumerate_cmd.option("--timeout", enum_options.timeout_s, "seconds per skeleton (0: none)").range(0, 1e9);
+  enumerate_cmd.option("--deadline", enum_options.deadline_s, "seconds in all (0: none)").range(0, 1e9);
+  enumerate_cmd.option("--max-skeletons", max_skeletons, "stop after this many (0: all)");
+  enumerate_cmd.action([&] { return guarded([&] { return enumerate(in, enum_options, max_skeletons); }); });
 
   SearchOptions search_options;
   std::string search = "blind";
-  CLI::App* plan_cmd = app.add_subcommand("plan", "one plan: optimal (blind A*) or fast (h_add A*)");
+  stap::cli::Command& plan_cmd = program.subcommand("plan", "one plan: optimal (blind A*) or fast (h_add A*)");
   add_inputs(plan_cmd);
-  plan_cmd->add_option("--search", search, "blind (optimal) or hadd")->check(CLI::IsMember({"blind", "hadd"}));
-  plan_cmd->add_option("--timeout", search_options.timeout_s, "seconds (0: none)")->check(CLI::NonNegativeNumber);
+  plan_cmd.option("--search", search, "blind (optimal) or hadd").choices({"blind", "hadd"});
+  plan_cmd.option("--timeout", search_options.timeout_s, "seconds (0: none)").range(0, 1e9);
+  plan_cmd.action([&] {
+    search_options.heuristic = search == "hadd" ? Heuristic::Add : Heuristic::Blind;
+    return guarded([&] { return plan(in, search_options); });
+  });
 
   std::string plan_path;
-  CLI::App* validate_cmd = app.add_subcommand("validate", "apply a plan and check the goal; names the first failure");
+  stap::cli::Command& validate_cmd =
+      program.subcommand("validate", "apply a plan and check the goal; names the first failure");
   add_inputs(validate_cmd);
-  validate_cmd->add_option("--plan", plan_path, "plan file: 'name(arg, arg)' or '(name arg arg)' per line")->required();
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    if (*enumerate_cmd) return enumerate(in, enum_options, max_skeletons);
-    if (*plan_cmd) {
-      search_options.heuristic = search == "hadd" ? Heuristic::Add : Heuristic::Blind;
-      return plan(in, search_options);
-    }
-    return validate_file(in, plan_path);
-  } catch (const stap::InvalidArgumentError& e) {
-    std::cerr << "stap_symbolic: " << e.what() << "\n";
-    return 2;
-  }
+  validate_cmd.option("--plan", plan_path, "plan file: 'name(arg, arg)' or '(name arg arg)' per line").required();
+  validate_cmd.action([&] { return guarded([&] { return validate_file(in, plan_path); }); });
+  return program.run(argc, argv);
 }
