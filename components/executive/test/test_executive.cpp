@@ -16,6 +16,7 @@
 #include "stap_dds/names.hpp"
 #include "stap_dds/service_client.hpp"
 #include "stap_dds/subscription.hpp"
+#include "stap_dds/testing.hpp"
 
 namespace executive {
 namespace {
@@ -25,29 +26,20 @@ namespace msg = stap::msg;
 using SolveClient = stap::dds::ServiceClient<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>;
 using CancelClient = stap::dds::ServiceClient<msg::CancelRequestPubSubType, msg::CancelReplyPubSubType>;
 
-template <class T>
-std::unique_ptr<T> component(const std::string& name, int domain) {
-  stap::dds::ComponentOptions options;
-  options.name = name;
-  options.participant_options.domain_id = domain;
-  return std::make_unique<T>(options);
-}
+using stap::dds::testing::make_component;
 
 // sim_server, planner_server and the executive, each with its own participant, as in the demo graph.
 struct Graph {
   explicit Graph(int domain, int queue_capacity = 4)
-      : sim(component<sim_server::SimServer>("sim", domain)),
-        planner(component<planner_server::PlannerServer>("planner", domain)),
-        exec(component<Executive>("executive", domain)) {
+      : sim(make_component<sim_server::SimServer>("sim", domain)),
+        planner(make_component<planner_server::PlannerServer>("planner", domain)),
+        exec(make_component<Executive>("executive", domain)) {
     planner->set_parameters({{"library_directory", YAML::Load(STAP_SOURCE_MODELS_DIR)}});
     exec->set_parameters({{"queue_capacity", YAML::Load(std::to_string(queue_capacity))}});
     sim->bring_up();
     planner->bring_up();
     exec->bring_up();
-    stap::dds::ParticipantOptions options;
-    options.domain_id = domain;
-    options.name = "client";
-    participant = std::make_shared<stap::dds::Participant>(options);
+    participant = stap::dds::testing::client_participant(domain);
   }
   ~Graph() {
     exec->shut_down();

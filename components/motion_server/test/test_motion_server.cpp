@@ -6,6 +6,7 @@
 #include "motion_server/motion_server.hpp"
 #include "request_builders.hpp"
 #include "stap_core/errors.hpp"
+#include "stap_dds/testing.hpp"
 
 namespace motion_server {
 namespace {
@@ -15,17 +16,11 @@ using namespace testing;
 using Client = stap::dds::ServiceClient<msg::PlanTransitRequestPubSubType, msg::PlanTransitReplyPubSubType>;
 
 std::shared_ptr<stap::dds::Participant> participant(int domain) {
-  stap::dds::ParticipantOptions options;
-  options.domain_id = domain;
-  options.name = "client";
-  return std::make_shared<stap::dds::Participant>(options);
+  return stap::dds::testing::client_participant(domain);
 }
 
 std::unique_ptr<MotionServer> server(int domain, bool activate = true) {
-  stap::dds::ComponentOptions options;
-  options.name = "motion";
-  options.participant_options.domain_id = domain;
-  auto s = std::make_unique<MotionServer>(options);
+  auto s = stap::dds::testing::make_component<MotionServer>("motion", domain);
   if (activate) s->bring_up();
   return s;
 }

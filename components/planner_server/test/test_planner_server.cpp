@@ -17,6 +17,7 @@
 #include "stap_dds/names.hpp"
 #include "stap_dds/service_client.hpp"
 #include "stap_dds/subscription.hpp"
+#include "stap_dds/testing.hpp"
 #include "stap_sim/scene_generator.hpp"
 #include "stap_sim/task_spec.hpp"
 
@@ -29,17 +30,11 @@ using PlanClient = stap::dds::ServiceClient<msg::PlanRequestPubSubType, msg::Pla
 using CancelClient = stap::dds::ServiceClient<msg::CancelRequestPubSubType, msg::CancelReplyPubSubType>;
 
 std::shared_ptr<stap::dds::Participant> participant(int domain) {
-  stap::dds::ParticipantOptions options;
-  options.domain_id = domain;
-  options.name = "client";
-  return std::make_shared<stap::dds::Participant>(options);
+  return stap::dds::testing::client_participant(domain);
 }
 
 std::unique_ptr<PlannerServer> planner(int domain, const std::string& skills = "in_process") {
-  stap::dds::ComponentOptions options;
-  options.name = "planner";
-  options.participant_options.domain_id = domain;
-  auto s = std::make_unique<PlannerServer>(options);
+  auto s = stap::dds::testing::make_component<PlannerServer>("planner", domain);
   s->set_parameters({{"library_directory", YAML::Load(STAP_SOURCE_MODELS_DIR)}, {"skills", YAML::Load(skills)}});
   return s;
 }
@@ -175,10 +170,7 @@ TEST(PlannerServer, CancelStopsARunningPlan) {
 }
 
 TEST(PlannerServer, PlansThroughSkillServer) {
-  stap::dds::ComponentOptions options;
-  options.name = "skills";
-  options.participant_options.domain_id = 123;
-  skill_server::SkillServer skills(options);
+  skill_server::SkillServer skills(stap::dds::testing::component_options("skills", 123));
   // A max_batch below the CEM population (1000): the planner splits every iteration into several calls.
   skills.set_parameters({{"library_directory", YAML::Load(STAP_SOURCE_MODELS_DIR)}, {"max_batch", YAML::Load("400")}});
   skills.bring_up();

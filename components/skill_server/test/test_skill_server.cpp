@@ -12,6 +12,7 @@
 #include "stap_dds/names.hpp"
 #include "stap_dds/service_client.hpp"
 #include "stap_dds/subscription.hpp"
+#include "stap_dds/testing.hpp"
 
 namespace skill_server {
 namespace {
@@ -22,17 +23,11 @@ using RolloutClient = stap::dds::ServiceClient<msg::RolloutRequestPubSubType, ms
 using ActionClient = stap::dds::ServiceClient<msg::PolicyActionRequestPubSubType, msg::PolicyActionReplyPubSubType>;
 
 std::shared_ptr<stap::dds::Participant> participant(int domain) {
-  stap::dds::ParticipantOptions options;
-  options.domain_id = domain;
-  options.name = "client";
-  return std::make_shared<stap::dds::Participant>(options);
+  return stap::dds::testing::client_participant(domain);
 }
 
 std::unique_ptr<SkillServer> server(int domain, const std::string& library) {
-  stap::dds::ComponentOptions options;
-  options.name = "skills";
-  options.participant_options.domain_id = domain;
-  auto s = std::make_unique<SkillServer>(options);
+  auto s = stap::dds::testing::make_component<SkillServer>("skills", domain);
   s->set_parameters({{"library_directory", YAML::Load(library)}, {"max_batch", YAML::Load("2000")}});
   return s;
 }
