@@ -7,6 +7,7 @@ project(motion_server VERSION 0.1.0 LANGUAGES CXX)
 find_package(stap_cmake REQUIRED)
 find_package(stap_dds REQUIRED)
 find_package(stap_motion REQUIRED)
+find_package(stap_cli REQUIRED)
 
 stap_add_library(motion_server_components
   SOURCES src/transit_service.cpp src/motion_server.cpp
@@ -19,7 +20,7 @@ stap_add_executable(motion_server_main SOURCES src/motion_server_main.cpp
 find_package(stap_render QUIET)
 if(stap_render_FOUND)
   stap_add_executable(transit_render_demo SOURCES demo/transit_render_demo.cpp
-    LIBS stap_render::stap_render stap_motion::stap_motion)
+    LIBS stap_render::stap_render stap_motion::stap_motion stap_cli::stap_cli)
 else()
   message(STATUS "stap_render not found: transit_render_demo is not built")
 endif()

@@ -8,6 +8,7 @@
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_dds</depend>
   <depend>stap_motion</depend>
+  <depend>stap_cli</depend>
   <depend>stap_interfaces</depend>
   <!-- Only for demo/transit_render_demo.cpp, which is skipped when stap_render is absent. -->
   <build_depend>stap_render</build_depend>

@@ -5,7 +5,11 @@ project(stapctl VERSION 0.1.0 LANGUAGES CXX)
 
 find_package(stap_cmake REQUIRED)
 find_package(stap_dds REQUIRED)
+find_package(stap_cli REQUIRED)
 
 stap_add_executable(stapctl
   SOURCES src/main.cpp src/graph.cpp src/generic_endpoint.cpp
-  LIBS stap_dds::stap_dds)
+  LIBS stap_dds::stap_dds stap_cli::stap_cli)
+
+# Bash completion (commands, options, and component, service and topic names from the live graph).
+install(FILES completion/stapctl.bash DESTINATION share/bash-completion/completions RENAME stapctl)

@@ -7,5 +7,6 @@
   <license>Apache-2.0</license>
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_dds</depend>
+  <depend>stap_cli</depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -8,6 +8,7 @@ project(stap_dds VERSION 0.1.0 LANGUAGES CXX)
 find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
 find_package(stap_interfaces REQUIRED)
+find_package(stap_cli REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -15,7 +16,8 @@ set(PROFILE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../config/dds)
 stap_add_library(stap_dds
   SOURCES src/participant.cpp src/qos.cpp src/names.cpp src/service_status.cpp src/client_id.cpp
           src/parameters.cpp src/component.cpp src/component_registry.cpp src/component_main.cpp
-  PUBLIC_DEPS stap_interfaces::stap_interfaces stap_core::stap_core fastrtps Threads::Threads ${CMAKE_DL_LIBS})
+  PUBLIC_DEPS stap_interfaces::stap_interfaces stap_core::stap_core stap_cli::stap_cli fastrtps Threads::Threads
+    ${CMAKE_DL_LIBS})
 target_compile_definitions(stap_dds PRIVATE
   STAP_DDS_INSTALLED_PROFILES_FILE="${CMAKE_INSTALL_PREFIX}/share/stap_dds/dds/loopback.xml"
   STAP_DDS_SOURCE_PROFILES_FILE="${PROFILE_DIR}/loopback.xml")
@@ -36,4 +38,4 @@ endif()
 
 stap_add_benchmark(bench_service_round_trip SOURCES bench/bench_service_round_trip.cpp LIBS stap_dds)
 
-stap_install_package(DEPENDENCIES stap_core stap_interfaces fastrtps Threads)
+stap_install_package(DEPENDENCIES stap_core stap_interfaces stap_cli fastrtps Threads)

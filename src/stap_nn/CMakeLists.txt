@@ -10,28 +10,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
-# The git revision recorded in model manifests (at configure time; "-dirty" when the tree had changes).
-find_package(Git QUIET)
-set(STAP_NN_GIT_REVISION "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-    OUTPUT_VARIABLE _rev OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rev_rc ERROR_QUIET)
-  if(_rev_rc EQUAL 0)
-    set(STAP_NN_GIT_REVISION "${_rev}")
-    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-      RESULT_VARIABLE _dirty ERROR_QUIET)
-    if(NOT _dirty EQUAL 0)
-      set(STAP_NN_GIT_REVISION "${STAP_NN_GIT_REVISION}-dirty")
-    endif()
-  endif()
-endif()
-
 file(GLOB STAP_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_nn
   SOURCES ${STAP_NN_SOURCES}
   PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp PROPERTIES
-  COMPILE_DEFINITIONS "STAP_NN_GIT_REVISION=\"${STAP_NN_GIT_REVISION}\"")
+# Model manifests record the git revision of the build: src/build_info.cpp includes stap_cmake's
+# "stap_build_info.h", rewritten at build time on every build.
 
 include(CTest)
 file(GLOB STAP_NN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
@@ -48,7 +32,8 @@ if(BUILD_TESTING)
 endif()
 
 stap_add_benchmark(bench_mlp SOURCES bench/bench_mlp.cpp LIBS stap_nn)
-stap_add_benchmark(bench_rollout SOURCES bench/bench_rollout.cpp LIBS stap_nn)
+find_package(stap_cli REQUIRED)  # bench_rollout's command line
+stap_add_benchmark(bench_rollout SOURCES bench/bench_rollout.cpp LIBS stap_nn stap_cli::stap_cli)
 target_include_directories(bench_rollout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)  # the tests' random skills
 
 stap_install_package(DEPENDENCIES stap_core Eigen3 Threads nlohmann_json)

@@ -5,6 +5,7 @@ find_package(stap_cmake REQUIRED)
 find_package(stap_core REQUIRED)
 find_package(stap_motion REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(stap_cli REQUIRED)  # the command lines of bench_transit and stap_sim_heuristic_rates
 # Debian's libode-dev ships pkg-config only (debian_stack.md §4). ODE stays a PRIVATE dependency: no public
 # header includes it, so the planner and the components never see ODE.
 find_package(PkgConfig REQUIRED)
@@ -31,8 +32,8 @@ if(BUILD_TESTING)
 endif()
 
 stap_add_benchmark(bench_primitives SOURCES bench/bench_primitives.cpp LIBS stap_sim)
-stap_add_benchmark(bench_transit SOURCES bench/bench_transit.cpp LIBS stap_sim)
-stap_add_executable(stap_sim_heuristic_rates SOURCES bench/heuristic_success_rates.cpp LIBS stap_sim)
+stap_add_benchmark(bench_transit SOURCES bench/bench_transit.cpp LIBS stap_sim stap_cli::stap_cli)
+stap_add_executable(stap_sim_heuristic_rates SOURCES bench/heuristic_success_rates.cpp LIBS stap_sim stap_cli::stap_cli)
 
 # Task specifications (format: config/tasks/README.md), found at run time by stap::sim::load_task.
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../../config/tasks/ DESTINATION share/${PROJECT_NAME}/tasks

@@ -7,6 +7,7 @@
   <license>Apache-2.0</license>
   <buildtool_depend>stap_cmake</buildtool_depend>
   <depend>stap_core</depend>
+  <depend>stap_cli</depend>
   <depend>stap_motion</depend>
   <depend>eigen</depend>
   <depend>libode-dev</depend>

@@ -1,4 +1,4 @@
-// transit_render_demo [OUTDIR]   (default: the current directory)
+// transit_render_demo [OUTDIR]   (default: the current directory; --help for the options)
 //
 // Plans a transit path around a 45 cm wall standing across the table (from a top-down pose at (0.5, −0.25,
 // 0.25) to one at (0.5, 0.25, 0.25), RRTConnect, default settings) and draws it with stap_render:
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "stap_cli/this_build.hpp"
 #include "stap_core/geometry.hpp"
 #include "stap_core/snapshot.hpp"
 #include "stap_motion/inverse_kinematics.hpp"
@@ -48,8 +49,7 @@ std::array<double, 7> to_array(const JointVector& q) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : ".";
+int render_demo(const std::string& dir) {
   try {
     const stap::motion::PandaModel model;
     const std::vector<stap::SceneObject> scene{
@@ -109,4 +109,15 @@ int main(int argc, char** argv) {
     std::cerr << "transit_render_demo: " << e.what() << "\n";
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  std::string dir = ".";
+  stap::cli::Program program("transit_render_demo",
+                             "Plans a transit path around a 45 cm wall and draws it: OUTDIR/transit_planned.png "
+                             "and OUTDIR/transit_straight.png.",
+                             STAP_THIS_BUILD);
+  program.option("OUTDIR", dir, "directory for the PNG files (created when missing)");
+  program.action([&] { return render_demo(dir); });
+  return program.run(argc, argv);
 }

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "generic_endpoint.hpp"
+#include "stap_cli/this_build.hpp"
 #include "graph.hpp"
 #include "stap_dds/component.hpp"
 #include "stap_dds/names.hpp"
@@ -42,45 +43,18 @@ using namespace std::chrono_literals;
 namespace msg = stap::msg;
 
 struct Options {
-  std::chrono::milliseconds timeout{5000};
+  double timeout_s = 5;                // --timeout: discovery and calls (solve: every plan)
   bool timeout_given = false;
-  int domain_id = -1;
+  std::chrono::milliseconds timeout{5000};
+  int domain_id = 0;
   int count = 0;  // echo: 0 = until interrupted
-  std::vector<std::string> words;
+  std::string topic, service, request_yaml, component, parameter, value, transition;
+  // solve
+  std::string task, method, preset, render_directory, executive = "executive";
+  std::uint64_t seed = 0;
+  long budget = 0;
+  bool plan_only = false, open_loop = false;
 };
-
-int usage() {
-  std::cerr << "usage: stapctl [--timeout S] [--domain ID] COMMAND ...\n"
-               "  list | topics | echo TOPIC [--count N] | call SERVICE [YAML]\n"
-               "  param get COMPONENT [NAME] | param set COMPONENT NAME VALUE\n"
-               "  lifecycle get COMPONENT | lifecycle set COMPONENT TRANSITION\n"
-               "  solve TASK [--seed N] [--method M] [--preset P] [--budget N] [--no-execute] [--open-loop]\n"
-               "        [--timeout S (per plan)] [--render DIR] [--executive NAME]\n";
-  return 2;
-}
-
-Options parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--timeout") {
-      options.timeout = std::chrono::milliseconds(static_cast<int64_t>(std::stod(value()) * 1000));
-      options.timeout_given = true;
-    } else if (arg == "--domain") {
-      options.domain_id = std::stoi(value());
-    } else if (arg == "--count") {
-      options.count = std::stoi(value());
-    } else {
-      options.words.push_back(arg);
-    }
-  }
-  if (options.domain_id < 0) options.domain_id = stap::dds::domain_id_from_environment();
-  return options;
-}
 
 std::string full_topic_name(const std::string& name) {
   if (name.rfind("rt/", 0) == 0 || name.rfind("rq/", 0) == 0 || name.rfind("rr/", 0) == 0) return name;
@@ -168,8 +142,7 @@ const stap_interfaces::TypeEntry* type_of(const stapctl::Graph& graph, const std
 }
 
 int echo(const Options& options) {
-  if (options.words.size() != 2) return usage();
-  const std::string topic = full_topic_name(options.words[1]);
+  const std::string topic = full_topic_name(options.topic);
   stapctl::Graph graph(options.domain_id);
   if (!graph.wait_for_topic(topic, options.timeout, true)) {
     std::cerr << "stapctl: no writer of '" << topic << "' found within " << options.timeout.count() << " ms\n";
@@ -191,8 +164,7 @@ int echo(const Options& options) {
 }
 
 int call(const Options& options) {
-  if (options.words.size() < 2 || options.words.size() > 3) return usage();
-  const std::string service = options.words[1];
+  const std::string& service = options.service;
   const std::string request_topic = stap::dds::request_topic_name(service);
   const std::string reply_topic = stap::dds::reply_topic_name(service);
   stapctl::Graph graph(options.domain_id);
@@ -210,7 +182,7 @@ int call(const Options& options) {
   }
   auto request = request_type->make_sample();
   try {
-    const YAML::Node fields = options.words.size() == 3 ? YAML::Load(options.words[2]) : YAML::Node();
+    const YAML::Node fields = options.request_yaml.empty() ? YAML::Node() : YAML::Load(options.request_yaml);
     request_type->from_yaml(fields, request.get());
   } catch (const std::exception& e) {
     std::cerr << "stapctl: bad request for " << request_type->name << ": " << e.what() << "\n";
@@ -261,68 +233,60 @@ int report(const msg::ReplyStatus& status) {
   return 1;
 }
 
-int param(const Options& options) {
-  const auto& w = options.words;
-  if (w.size() >= 3 && w[1] == "get" && w.size() <= 4) {
-    msg::GetParametersRequest request;
-    if (w.size() == 4) request.names({w[3]});
-    const auto reply = typed_call<msg::GetParametersRequestPubSubType, msg::GetParametersReplyPubSubType>(
-        options, w[2] + "/get_parameters", request);
-    if (const int code = report(reply.status())) return code;
-    for (const auto& p : reply.parameters()) {
-      std::cout << p.name() << ": " << p.value_yaml() << "    # " << p.type()
-                << (p.constraint().empty() ? "" : ", " + p.constraint())
-                << (p.description().empty() ? "" : "; " + p.description()) << "\n";
-    }
-    return 0;
+int param_get(const Options& options) {
+  msg::GetParametersRequest request;
+  if (!options.parameter.empty()) request.names({options.parameter});
+  const auto reply = typed_call<msg::GetParametersRequestPubSubType, msg::GetParametersReplyPubSubType>(
+      options, options.component + "/get_parameters", request);
+  if (const int code = report(reply.status())) return code;
+  for (const auto& p : reply.parameters()) {
+    std::cout << p.name() << ": " << p.value_yaml() << "    # " << p.type()
+              << (p.constraint().empty() ? "" : ", " + p.constraint())
+              << (p.description().empty() ? "" : "; " + p.description()) << "\n";
   }
-  if (w.size() == 5 && w[1] == "set") {
-    msg::SetParametersRequest request;
-    msg::Parameter parameter;
-    parameter.name(w[3]);
-    parameter.value_yaml(w[4]);
-    request.parameters().push_back(parameter);
-    const auto reply = typed_call<msg::SetParametersRequestPubSubType, msg::SetParametersReplyPubSubType>(
-        options, w[2] + "/set_parameters", request);
-    if (const int code = report(reply.status())) return code;
-    for (const auto& p : reply.parameters()) std::cout << p.name() << ": " << p.value_yaml() << "\n";
-    return 0;
-  }
-  return usage();
+  return 0;
 }
 
-int lifecycle(const Options& options) {
-  const auto& w = options.words;
-  auto print_state = [](msg::LifecycleState state) { std::cout << stap::dds::to_string(state) << "\n"; };
-  if (w.size() == 3 && w[1] == "get") {
-    const auto reply = typed_call<msg::GetLifecycleStateRequestPubSubType, msg::GetLifecycleStateReplyPubSubType>(
-        options, w[2] + "/get_state", msg::GetLifecycleStateRequest());
-    if (const int code = report(reply.status())) return code;
-    print_state(reply.state());
-    return 0;
+int param_set(const Options& options) {
+  msg::SetParametersRequest request;
+  msg::Parameter parameter;
+  parameter.name(options.parameter);
+  parameter.value_yaml(options.value);
+  request.parameters().push_back(parameter);
+  const auto reply = typed_call<msg::SetParametersRequestPubSubType, msg::SetParametersReplyPubSubType>(
+      options, options.component + "/set_parameters", request);
+  if (const int code = report(reply.status())) return code;
+  for (const auto& p : reply.parameters()) std::cout << p.name() << ": " << p.value_yaml() << "\n";
+  return 0;
+}
+
+void print_state(msg::LifecycleState state) { std::cout << stap::dds::to_string(state) << "\n"; }
+
+int lifecycle_get(const Options& options) {
+  const auto reply = typed_call<msg::GetLifecycleStateRequestPubSubType, msg::GetLifecycleStateReplyPubSubType>(
+      options, options.component + "/get_state", msg::GetLifecycleStateRequest());
+  if (const int code = report(reply.status())) return code;
+  print_state(reply.state());
+  return 0;
+}
+
+const std::vector<msg::LifecycleTransition>& transitions() {
+  static const std::vector<msg::LifecycleTransition> all{msg::TRANSITION_CONFIGURE, msg::TRANSITION_ACTIVATE,
+                                                         msg::TRANSITION_DEACTIVATE, msg::TRANSITION_CLEANUP,
+                                                         msg::TRANSITION_SHUTDOWN};
+  return all;
+}
+
+int lifecycle_set(const Options& options) {
+  msg::ChangeLifecycleStateRequest request;
+  for (auto t : transitions()) {
+    if (options.transition == stap::dds::to_string(t)) request.transition(t);
   }
-  if (w.size() == 4 && w[1] == "set") {
-    msg::ChangeLifecycleStateRequest request;
-    bool known = false;
-    for (auto t : {msg::TRANSITION_CONFIGURE, msg::TRANSITION_ACTIVATE, msg::TRANSITION_DEACTIVATE,
-                   msg::TRANSITION_CLEANUP, msg::TRANSITION_SHUTDOWN}) {
-      if (w[3] == stap::dds::to_string(t)) {
-        request.transition(t);
-        known = true;
-      }
-    }
-    if (!known) {
-      std::cerr << "stapctl: unknown transition '" << w[3]
-                << "' (configure, activate, deactivate, cleanup, shutdown)\n";
-      return 2;
-    }
-    const auto reply = typed_call<msg::ChangeLifecycleStateRequestPubSubType, msg::ChangeLifecycleStateReplyPubSubType>(
-        options, w[2] + "/change_state", request);
-    if (const int code = report(reply.status())) return code;
-    print_state(reply.state());
-    return 0;
-  }
-  return usage();
+  const auto reply = typed_call<msg::ChangeLifecycleStateRequestPubSubType, msg::ChangeLifecycleStateReplyPubSubType>(
+      options, options.component + "/change_state", request);
+  if (const int code = report(reply.status())) return code;
+  print_state(reply.state());
+  return 0;
 }
 
 std::string action_text(const std::array<double, 4>& a) {
@@ -338,27 +302,16 @@ std::string call_text(const msg::SkillCall& call) {
 }
 
 int solve(const Options& options) {
-  const auto& w = options.words;
-  if (w.size() < 2) return usage();
   msg::SolveRequest request;
-  request.task(w[1]);
-  std::string executive = "executive";
-  for (std::size_t i = 2; i < w.size(); ++i) {
-    const std::string& arg = w[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= w.size()) throw std::invalid_argument(arg + " needs a value");
-      return w[++i];
-    };
-    if (arg == "--seed") request.seed(std::stoull(value()));
-    else if (arg == "--method") request.method(value());
-    else if (arg == "--preset") request.preset(value());
-    else if (arg == "--budget") request.sample_budget(std::stoll(value()));
-    else if (arg == "--render") request.render_directory(value());
-    else if (arg == "--executive") executive = value();
-    else if (arg == "--no-execute") request.plan_only(true);
-    else if (arg == "--open-loop") request.open_loop(true);
-    else return usage();
-  }
+  request.task(options.task);
+  request.seed(options.seed);
+  request.method(options.method);
+  request.preset(options.preset);
+  request.sample_budget(options.budget);
+  request.render_directory(options.render_directory);
+  request.plan_only(options.plan_only);
+  request.open_loop(options.open_loop);
+  const std::string& executive = options.executive;
   // --timeout is the time limit of every plan here; the call waits for all of them and the execution.
   Options call_options = options;
   call_options.timeout = std::chrono::milliseconds(600000);
@@ -411,23 +364,83 @@ int solve(const Options& options) {
   return 0;
 }
 
+// The commands, their arguments and options; each action runs one of the functions above.
+void add_commands(stap::cli::Program& program, Options& o) {
+  using stap::cli::Command;
+  const auto timeout = program.option("--timeout", o.timeout_s, "discovery and call timeout in seconds (solve: of every plan)")
+                           .range(0.001, 86400)
+                           .value_name("S");
+  program.domain(o.domain_id);
+  // Runs after parsing, before a command: the timeout as a duration, and whether solve was given one.
+  const auto with = [&o, timeout](int (*command)(const Options&)) {
+    return [&o, timeout, command] {
+      o.timeout = std::chrono::milliseconds(static_cast<std::int64_t>(o.timeout_s * 1000));
+      o.timeout_given = timeout.given();
+      return command(o);
+    };
+  };
+  program.subcommand("list", "live components: type, state, pid, uptime, requests served, services")
+      .action(with(list_components));
+  program.subcommand("topics", "every topic of the graph with its type, writers and readers").action(with(list_topics));
+
+  Command& echo_command = program.subcommand("echo", "print samples of a topic as YAML");
+  echo_command.option("TOPIC", o.topic, "topic name (component_status, sim/world_state, or rt/stap/...)").required();
+  echo_command.option("--count", o.count, "samples to print (0: until interrupted)").range(0, 1e9).value_name("N");
+  echo_command.action(with(echo));
+
+  Command& call_command = program.subcommand("call", "call a service with a YAML request; print the YAML reply");
+  call_command.option("SERVICE", o.service, "service name, e.g. relay/echo").required();
+  call_command.option("YAML", o.request_yaml, "the request's fields, e.g. '{text: hi}' (the header is filled in)");
+  call_command.action(with(call));
+
+  Command& param = program.subcommand("param", "get or set a component's parameters");
+  Command& get = param.subcommand("get", "print parameters with type, range and description");
+  get.option("COMPONENT", o.component, "component name").required();
+  get.option("NAME", o.parameter, "one parameter (empty: all)");
+  get.action(with(param_get));
+  Command& set = param.subcommand("set", "set one parameter");
+  set.option("COMPONENT", o.component, "component name").required();
+  set.option("NAME", o.parameter, "parameter name").required();
+  set.option("VALUE", o.value, "the new value (YAML)").required();
+  set.action(with(param_set));
+
+  std::vector<std::string> transition_names;
+  for (auto t : transitions()) transition_names.push_back(stap::dds::to_string(t));
+  Command& lifecycle = program.subcommand("lifecycle", "get or change a component's lifecycle state");
+  Command& state = lifecycle.subcommand("get", "print the lifecycle state");
+  state.option("COMPONENT", o.component, "component name").required();
+  state.action(with(lifecycle_get));
+  Command& change = lifecycle.subcommand("set", "apply a lifecycle transition; print the new state");
+  change.option("COMPONENT", o.component, "component name").required();
+  change.option("TRANSITION", o.transition, "the transition").required().choices(transition_names);
+  change.action(with(lifecycle_set));
+
+  Command& solve_command = program.subcommand("solve", "plan and execute a task through <executive>/solve");
+  solve_command.option("TASK", o.task, "a task of config/tasks").required();
+  solve_command.seed(o.seed, "scene seed");
+  solve_command.option("--method", o.method, "planner method (empty: the executive's default, policy_cem)");
+  solve_command.option("--preset", o.preset, "planner preset (empty: cpu)");
+  solve_command.option("--budget", o.budget, "sample budget of every plan (0: the preset's)").range(0, 1e12);
+  solve_command.flag("--no-execute", o.plan_only, "plan only, do not execute");
+  solve_command.flag("--open-loop", o.open_loop, "execute the first plan as is instead of re-planning after every step");
+  solve_command.option("--render", o.render_directory, "the executive writes PNG frames of the execution to DIR")
+      .value_name("DIR");
+  solve_command.option("--executive", o.executive, "the executive component's name");
+  solve_command.footer(
+      "--timeout S is the time limit of every plan here (the call waits as long as the plans and the execution "
+      "take).\nExit status 0 when the executive answered (whether or not the task succeeded), 1 for a rejected "
+      "request\nor no answer, 2 for bad usage.");
+  solve_command.action(with(solve));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const Options options = parse(argc, argv);
-    if (options.words.empty()) return usage();
-    const std::string& command = options.words[0];
-    if (command == "list") return list_components(options);
-    if (command == "topics") return list_topics(options);
-    if (command == "echo") return echo(options);
-    if (command == "call") return call(options);
-    if (command == "param") return param(options);
-    if (command == "lifecycle") return lifecycle(options);
-    if (command == "solve") return solve(options);
-    return usage();
-  } catch (const std::exception& e) {
-    std::cerr << "stapctl: " << e.what() << "\n";
-    return 1;
-  }
+  stap::cli::Program program("stapctl", "The command-line tool of a STAP graph: components, topics, services, "
+                                        "parameters, lifecycle, solve.", STAP_THIS_BUILD);
+  program.footer("Exit status: 0 on success, 1 when the graph answered with an error status or nothing answered, "
+                 "2 for bad usage.");
+  Options options;
+  add_commands(program, options);
+  return program.run(argc, argv);
 }

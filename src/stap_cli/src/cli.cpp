@@ -18,6 +18,12 @@ namespace detail {
 struct Registry {
   std::deque<std::unique_ptr<Command>> commands;
   std::map<const CLI::App*, std::function<int()>> bodies;
+  std::string command_line;
+  struct PassThrough {
+    std::string prefix;
+    std::vector<std::string>* passed;
+  };
+  std::map<const CLI::App*, PassThrough> pass_through;
 
   Command& add(CLI::App* app) {
     commands.emplace_back(new Command());
@@ -125,18 +131,26 @@ Option& Option::env(const std::string& name) {
   return *this;
 }
 
+// The validators' own descriptions would repeat the type in --help ("FILE:FILE"): the type name says it.
 Option& Option::existing_file() {
-  option_->check(CLI::ExistingFile);
+  option_->check(CLI::Validator(CLI::ExistingFile).description(""))->type_name("FILE");
   return *this;
 }
 
 Option& Option::existing_directory() {
-  option_->check(CLI::ExistingDirectory);
+  option_->check(CLI::Validator(CLI::ExistingDirectory).description(""))->type_name("DIR");
   return *this;
 }
 
 Option& Option::value_name(const std::string& name) {
   option_->type_name(name);
+  return *this;
+}
+
+bool Option::given() const { return option_->count() > 0; }
+
+Option& Option::delimiter(char separator) {
+  option_->delimiter(separator);
   return *this;
 }
 
@@ -228,12 +242,20 @@ Command& Command::action(std::function<int()> body) {
   return *this;
 }
 
+Command& Command::pass_through(const std::string& prefix, std::vector<std::string>* passed) {
+  app_->allow_extras();
+  registry_->pass_through[app_] = {prefix, passed};
+  return *this;
+}
+
 Command& Command::footer(const std::string& text) {
   app_->footer(text);
   return *this;
 }
 
 std::string Command::path() const { return command_path(app_); }
+
+std::string Command::command_line() const { return registry_->command_line; }
 
 // --- Program ----------------------------------------------------------------------------------------------
 
@@ -250,6 +272,8 @@ Program::Program(const std::string& name, const std::string& description, const 
 Program::~Program() = default;
 
 int Program::run(int argc, const char* const* argv) {
+  registry_->command_line = root_->get_name();
+  for (int i = 1; i < argc; ++i) registry_->command_line += std::string(" ") + argv[i];
   return run_parsed([&] { root_->parse(argc, argv); });
 }
 
@@ -268,6 +292,17 @@ int Program::run_parsed(const std::function<void()>& parse) {
     return kExitUsage;
   }
   const CLI::App* chosen = chosen_command(root_.get());
+  const auto pass = registry_->pass_through.find(chosen);
+  if (pass != registry_->pass_through.end()) {
+    pass->second.passed->clear();
+    for (const std::string& extra : chosen->remaining()) {
+      if (extra.rfind(pass->second.prefix, 0) != 0) {
+        usage_error(chosen, "The following argument was not expected: " + extra);
+        return kExitUsage;
+      }
+      pass->second.passed->push_back(extra);
+    }
+  }
   const auto body = registry_->bodies.find(chosen);
   if (body == registry_->bodies.end()) {
     std::string names;

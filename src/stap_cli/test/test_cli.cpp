@@ -144,6 +144,34 @@ TEST(Cli, ValuesReachTheOptionsStruct) {
   EXPECT_EQ(tool.o.domain, 17);  // a parent's option after the subcommand's name
 }
 
+TEST(Cli, ListsSplitAtTheDelimiterAndTheCommandLineIsRecorded) {
+  Program program("tool", "A test tool.", BuildInfo{});
+  std::vector<std::string> methods{"policy_cem"};
+  program.option("--methods", methods, "methods").delimiter(',').choices({"policy_cem", "greedy", "oracle"});
+  program.action([] { return 0; });
+  EXPECT_EQ(program.run({"--methods", "greedy,oracle"}), 0);
+  EXPECT_EQ(methods, (std::vector<std::string>{"greedy", "oracle"}));
+  EXPECT_EQ(program.command_line(), "tool --methods greedy,oracle");
+  Capture capture;
+  EXPECT_EQ(program.run({"--methods", "greedy,teleport"}), 2);
+  EXPECT_NE(capture.err.str().find("teleport"), std::string::npos) << capture.err.str();
+}
+
+TEST(Cli, PassThroughKeepsPrefixedArgumentsAndRefusesOthers) {
+  Program program("bench", "A benchmark.", BuildInfo{});
+  int queries = 200;
+  std::vector<std::string> passed;
+  program.option("--queries", queries, "queries").range(1, 100000);
+  program.pass_through("--benchmark_", &passed);
+  program.action([] { return 0; });
+  EXPECT_EQ(program.run({"--benchmark_filter=Transit", "--queries=20", "--benchmark_out=x.json"}), 0);
+  EXPECT_EQ(queries, 20);
+  EXPECT_EQ(passed, (std::vector<std::string>{"--benchmark_filter=Transit", "--benchmark_out=x.json"}));
+  Capture capture;
+  EXPECT_EQ(program.run({"--benchmark_filter=Transit", "--bogus"}), 2);
+  EXPECT_NE(capture.err.str().find("--bogus"), std::string::npos) << capture.err.str();
+}
+
 TEST(Cli, DomainDefaultsToTheEnvironment) {
   setenv("STAP_DOMAIN_ID", "42", 1);
   Tool tool;

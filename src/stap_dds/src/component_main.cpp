@@ -16,55 +16,13 @@ namespace stap::dds {
 namespace {
 
 struct Arguments {
+  std::string name;
   std::string parameter_file;
-  int domain_id = -1;
-  bool activate = true;
+  int domain_id = 0;
+  bool no_activate = false;
+  std::vector<std::string> types;                                  // container: TYPE[=NAME] ...
   std::vector<std::pair<std::string, std::string>> components;  // type, name ("" = default)
 };
-
-void usage(const std::string& program, bool container) {
-  if (container) {
-    std::cerr << "usage: " << program << " [--params FILE] [--domain ID] [--no-activate] TYPE[=NAME] ...\n"
-              << "  TYPE is package::Class, loaded from lib<package>_components.so\n";
-  } else {
-    std::cerr << "usage: " << program << " [--name NAME] [--params FILE] [--domain ID] [--no-activate]\n";
-  }
-}
-
-bool parse(int argc, char** argv, const std::string& fixed_type, Arguments& out) {
-  std::string name;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--params") {
-      out.parameter_file = value();
-    } else if (arg == "--domain") {
-      const std::string text = value();
-      char* end = nullptr;
-      out.domain_id = static_cast<int>(std::strtol(text.c_str(), &end, 10));
-      if (*end != '\0' || out.domain_id < 0 || out.domain_id > 232) {
-        throw std::invalid_argument("--domain needs an integer from 0 to 232, got '" + text + "'");
-      }
-    } else if (arg == "--no-activate") {
-      out.activate = false;
-    } else if (arg == "--name" && !fixed_type.empty()) {
-      name = value();
-    } else if (arg == "-h" || arg == "--help") {
-      return false;
-    } else if (!arg.empty() && arg[0] != '-' && fixed_type.empty()) {
-      const auto equals = arg.find('=');
-      out.components.emplace_back(arg.substr(0, equals), equals == std::string::npos ? "" : arg.substr(equals + 1));
-    } else {
-      throw std::invalid_argument("unknown argument '" + arg + "'");
-    }
-  }
-  if (!fixed_type.empty()) out.components.emplace_back(fixed_type, name);
-  if (out.components.empty()) throw std::invalid_argument("no component to run");
-  return true;
-}
 
 // Loads the library that defines `type` unless it is already registered (linked in).
 void load_library_for(const std::string& type) {
@@ -84,23 +42,55 @@ void load_library_for(const std::string& type) {
   }
 }
 
+int run_components(const std::string& program, const std::string& fixed_type, const Arguments& args);
+
 }  // namespace
 
-int component_main(int argc, char** argv, const std::string& fixed_type) {
-  const std::string program = argv[0];
+int component_main(int argc, char** argv, const std::string& fixed_type, const cli::BuildInfo& build) {
+  const bool container = fixed_type.empty();
+  const std::string invoked = argv[0];
+  const std::string program_name = container ? "stap_container" : invoked.substr(invoked.rfind('/') + 1);
+  cli::Program program(program_name,
+                       container ? "Runs several components in one process (one shared DDS participant)."
+                                 : "Runs component " + fixed_type + " in its own process.",
+                       build);
   Arguments args;
-  try {
-    if (!parse(argc, argv, fixed_type, args)) {
-      usage(program, fixed_type.empty());
-      return 0;
-    }
-    for (const auto& component : args.components) load_library_for(component.first);
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    usage(program, fixed_type.empty());
-    return 2;
+  if (container) {
+    program.option("TYPE", args.types, "package::Class (from lib<package>_components.so), optionally =NAME")
+        .required()
+        .value_name("TYPE[=NAME]");
+  } else {
+    const ComponentTypeInfo* info = find_component_type(fixed_type);
+    if (info != nullptr) args.name = info->default_name;
+    program.option("--name", args.name, "component name (its services are <name>/...)");
   }
+  program.params(args.parameter_file);
+  program.domain(args.domain_id);
+  program.flag("--no-activate", args.no_activate, "stay unconfigured until told (stapctl lifecycle set NAME ...)");
+  program.footer("SIGINT or SIGTERM shuts every component down cleanly. Exit status: 0 on a clean shutdown, 1 when "
+                 "a component\nfailed to start, 2 for bad usage.");
+  program.action([&] {
+    if (container) {
+      for (const std::string& t : args.types) {
+        const auto equals = t.find('=');
+        args.components.emplace_back(t.substr(0, equals), equals == std::string::npos ? "" : t.substr(equals + 1));
+      }
+    } else {
+      args.components.emplace_back(fixed_type, args.name);
+    }
+    try {
+      for (const auto& component : args.components) load_library_for(component.first);
+    } catch (const std::exception& e) {
+      throw cli::UsageError(e.what());  // an unknown type or library is bad usage
+    }
+    return run_components(program_name, fixed_type, args);
+  });
+  return program.run(argc, argv);
+}
 
+namespace {
+
+int run_components(const std::string& program, const std::string& fixed_type, const Arguments& args) {
   // Block the shutdown signals before any thread exists (DDS starts its own), so that only sigwait below
   // receives them and every component is shut down from this thread.
   sigset_t signals;
@@ -128,12 +118,12 @@ int component_main(int argc, char** argv, const std::string& fixed_type) {
       options.participant = shared;
       components.push_back(info->factory(std::move(options)));
     }
-    if (args.activate) {
+    if (!args.no_activate) {
       for (auto& component : components) component->bring_up();
     }
     std::string names;
     for (const auto& component : components) names += " " + component->name();
-    std::printf("%s: %s:%s\n", program.c_str(), args.activate ? "active" : "unconfigured", names.c_str());
+    std::printf("%s: %s:%s\n", program.c_str(), args.no_activate ? "unconfigured" : "active", names.c_str());
     std::fflush(stdout);
 
     int received = 0;
@@ -149,5 +139,7 @@ int component_main(int argc, char** argv, const std::string& fixed_type) {
   if (exit_code == 0) std::printf("%s: shut down cleanly\n", program.c_str());
   return exit_code;
 }
+
+}  // namespace
 
 }  // namespace stap::dds

@@ -12,11 +12,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "rollout_fixture.hpp"
+#include "stap_cli/benchmark_main.hpp"
+#include "stap_cli/this_build.hpp"
 #include "stap_nn/safetensors.hpp"
 
 namespace stap::nn {
@@ -130,17 +132,19 @@ void export_check_file(const std::string& path) {
 }  // namespace stap::nn
 
 int main(int argc, char** argv) {
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--export") == 0 && i + 1 < argc) {
-      stap::nn::export_check_file(argv[++i]);
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  int n = static_cast<int>(rest.size());
-  benchmark::Initialize(&n, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  stap::cli::Program program("bench_rollout", "Rollout throughput of the learned models (Google Benchmark).",
+                             STAP_THIS_BUILD);
+  std::string export_file;
+  program.option("--export", export_file,
+                 "first write the weights, inputs and log success for shared/bench/torch_rollout.py to FILE")
+      .value_name("FILE");
+  std::vector<std::string> benchmark_arguments;
+  program.pass_through("--benchmark_", &benchmark_arguments);
+  program.footer("Google Benchmark's --benchmark_* options (--benchmark_filter=REGEX, --benchmark_out=FILE, ...) pass "
+                 "through.");
+  program.action([&] {
+    if (!export_file.empty()) stap::nn::export_check_file(export_file);
+    return stap::cli::run_benchmarks(argv[0], benchmark_arguments);
+  });
+  return program.run(argc, argv);
 }

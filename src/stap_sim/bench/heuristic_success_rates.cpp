@@ -1,7 +1,7 @@
 // Heuristic success rate per primitive on the canonical scenes (bench/README in stap_sim).
 //
 //   stap_sim_heuristic_rates [--episodes N] [--paper] [--time-step S] [--iterations K] [--noisy]
-//                            [--drag-stiffness K]
+//                            [--drag-stiffness K]            (--help: defaults and ranges)
 //
 // Each episode draws a canonical scene (scene.hpp) from its own seed, resets, runs the setup primitive
 // (Pick of the box or hook, with a fixed action) when the measured primitive needs something in hand, then
@@ -11,11 +11,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "stap_cli/this_build.hpp"
 #include "stap_sim/heuristics.hpp"
 #include "stap_sim/scene.hpp"
 #include "stap_sim/simulator.hpp"
@@ -47,30 +47,7 @@ constexpr Action kBoxGrasp{0.0, 0.0, 0.0, -0.5};
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  int episodes = 1000;
-  bool noisy = false;
-  SimulationConfig config;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--episodes" && i + 1 < argc) {
-      episodes = std::atoi(argv[++i]);
-    } else if (arg == "--paper") {
-      config = SimulationConfig::paper_era();
-    } else if (arg == "--time-step" && i + 1 < argc) {
-      config.time_step = std::atof(argv[++i]);
-    } else if (arg == "--iterations" && i + 1 < argc) {
-      config.solver_iterations = std::atoi(argv[++i]);
-    } else if (arg == "--noisy") {
-      noisy = true;
-    } else if (arg == "--drag-stiffness" && i + 1 < argc) {
-      config.drag_stiffness = std::atof(argv[++i]);  // 0: the rigid drag of before the compliant one
-    } else {
-      std::fprintf(stderr, "usage: %s [--episodes N] [--paper] [--time-step S] [--iterations K] [--noisy] [--drag-stiffness K]\n",
-                   argv[0]);
-      return 2;
-    }
-  }
+int measure(int episodes, bool noisy, const SimulationConfig& config) {
   const std::vector<Case> cases = {
       {"pick(red_box, table)", Skill::kPick, &stap::sim::pick_scene, {}, {}, {"red_box", "table"}},
       {"place(red_box, rack)", Skill::kPlace, &stap::sim::place_scene, {"red_box", "table"}, kBoxGrasp,
@@ -124,4 +101,32 @@ int main(int argc, char** argv) {
                 measured > 0 ? 1e3 * wall / measured : 0.0, why.c_str());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  int episodes = 1000;
+  bool noisy = false, paper = false;
+  SimulationConfig config;
+  stap::cli::Program program("stap_sim_heuristic_rates",
+                             "Heuristic success rate per primitive on the canonical scenes.", STAP_THIS_BUILD);
+  program.option("--episodes", episodes, "episodes per primitive").range(1, 10000000);
+  program.flag("--paper", paper, "start from the paper-era configuration (1/240 s, paper box sizes, ...)");
+  const auto time_step =
+      program.option("--time-step", config.time_step, "physics time step in seconds").range(1e-4, 0.05).value_name("S");
+  const auto iterations =
+      program.option("--iterations", config.solver_iterations, "QuickStep iterations").range(1, 1000).value_name("K");
+  const auto drag = program.option("--drag-stiffness", config.drag_stiffness,
+                                   "N/m of the hook's drag spring (0: the rigid drag of before the compliant one)")
+                        .range(0, 1e6)
+                        .value_name("K");
+  program.flag("--noisy", noisy, "the training sampler (p 0.9 heuristic + N(0, 0.05), p 0.1 uniform)");
+  program.action([&] {
+    SimulationConfig run = paper ? SimulationConfig::paper_era() : SimulationConfig{};
+    // The given values win over the chosen preset, whatever their order on the command line.
+    if (time_step.given()) run.time_step = config.time_step;
+    if (iterations.given()) run.solver_iterations = config.solver_iterations;
+    if (drag.given()) run.drag_stiffness = config.drag_stiffness;
+    return measure(episodes, noisy, run);
+  });
+  return program.run(argc, argv);
 }

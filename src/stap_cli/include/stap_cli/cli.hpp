@@ -74,7 +74,8 @@ std::string to_string(const SeedRange& range);
 /// One option of a command, for further settings; each is checked while parsing and shown in --help.
 class Option {
  public:
-  explicit Option(CLI::Option* option) : option_(option) {}
+  /// A handle to keep in an options struct, set from the Command method's return value.
+  explicit Option(CLI::Option* option = nullptr) : option_(option) {}
   /// The value must lie in [min, max] (numbers).
   Option& range(double min, double max);
   /// The value must be one of `names`.
@@ -86,6 +87,10 @@ class Option {
   Option& existing_directory();
   /// The value text shown in --help instead of the type ("FILE", "DIR", "NAME", …).
   Option& value_name(const std::string& name);
+  /// A list option also takes one value split at `separator` ("--methods greedy,policy_cem").
+  Option& delimiter(char separator);
+  /// Whether the option was given on the command line (or through its environment variable).
+  bool given() const;
   CLI::Option* get() const { return option_; }
 
  private:
@@ -135,10 +140,16 @@ class Command {
   Command& subcommand(const std::string& name, const std::string& description);
   /// What runs when this command is the one chosen; returns the exit status.
   Command& action(std::function<int()> body);
+  /// Arguments that start with `prefix` are not this command's: they are collected into `*passed`, in order,
+  /// for another parser (Google Benchmark's "--benchmark_"); any other unknown argument is still refused.
+  Command& pass_through(const std::string& prefix, std::vector<std::string>* passed);
   /// Text printed after the options in --help (exit statuses, examples).
   Command& footer(const std::string& text);
   /// The command's name as typed, with its parents ("stap_sim sample").
   std::string path() const;
+  /// The whole command line being run: the program's name and every argument, space-separated (for records
+  /// such as "the command that produced this file").
+  std::string command_line() const;
 
   CLI::App& app() const { return *app_; }
 
