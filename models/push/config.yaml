@@ -21,14 +21,14 @@ sac:
   batch_size: 256
   replay_capacity: 200000
   warmup_episodes: 1000
-  train_steps: 30000
+  train_steps: 150000
   eval_every: 5000
   eval_episodes: 200
   checkpoint_every: 10000
   log_every: 500
   shuffle_other_objects: true
   seed: 0
-  num_threads: 2
+  num_threads: 1
 environment:
   skill: push
   task: ""
