@@ -10,25 +10,34 @@ find_package(stap_sim REQUIRED)
 find_package(stap_render REQUIRED)
 find_package(stap_nn REQUIRED)
 find_package(stap_planning REQUIRED)
+find_package(stap_data REQUIRED)
+find_package(stap_cli REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
 stap_add_executable(stap_sim
-  SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/stap_sim_run.cpp src/cli.cpp
-  LIBS stap_sim::stap_sim stap_render::stap_render stap_core::stap_core)
+  SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/stap_sim_run.cpp
+  LIBS stap_cli::stap_cli stap_sim::stap_sim stap_render::stap_render stap_core::stap_core)
 
 # stap_train: `stap_train skill NAME ...` (SAC for one skill, resumable; installs models/<skill>/).
 stap_add_executable(stap_train
   SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/stap_train_dynamics.cpp src/stap_train_uncertainty.cpp
-    src/progress_bar.cpp src/learning_curves.cpp src/cli.cpp
-  LIBS stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
+    src/stap_train_critic.cpp src/stap_train_actor.cpp
+    src/progress_bar.cpp src/learning_curves.cpp
+  LIBS stap_cli::stap_cli stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
 
 # stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel), `stap_eval report DIR`.
 stap_add_executable(stap_eval
   SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp
-    src/evaluation_charts.cpp src/progress_bar.cpp src/cli.cpp
-  LIBS stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
+    src/evaluation_charts.cpp src/progress_bar.cpp
+  LIBS stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
     opencv_imgproc)
+
+# stap_data: `stap_data generate PRIMITIVE` (labelled-execution shards over worker processes, resumable),
+# `stap_data summary PRIMITIVE` (per call type: executions, success rate, failure reasons).
+stap_add_executable(stap_data
+  SOURCES src/stap_data_main.cpp src/stap_data_generate.cpp src/process_pool.cpp src/progress_bar.cpp
+  LIBS stap_data::stap_data stap_nn::stap_nn stap_cli::stap_cli)
 
 # The planning time of the first full plan with the shipped library (launch_scripts/bench.sh planning).
 stap_add_benchmark(bench_planning SOURCES bench/bench_planning.cpp
@@ -60,6 +69,11 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_smoke.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_out
       ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
   set_tests_properties(stap_eval_smoke PROPERTIES TIMEOUT 300)
+  # The dataset pipeline on a tiny configuration: generate, determinism, resume, bad input named, train, install.
+  add_test(NAME stap_data_pipeline_tiny
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/dataset_pipeline_tiny.sh $<TARGET_FILE:stap_data> $<TARGET_FILE:stap_train>
+      ${CMAKE_CURRENT_BINARY_DIR}/dataset_out)
+  set_tests_properties(stap_data_pipeline_tiny PROPERTIES TIMEOUT 300)
   add_test(NAME stap_train_bad_usage COMMAND stap_train skill pick --steps many)
   set_tests_properties(stap_train_bad_usage PROPERTIES WILL_FAIL TRUE)
 endif()

@@ -1,25 +1,15 @@
 #pragma once
 
-// The subcommands of the stap_eval program (one source file each, stap_eval_<name>.cpp).
+// The subcommands of the stap_eval program (one source file each, stap_eval_<name>.cpp), in the pattern of
+// stap_sim_commands.hpp.
 
-#include <string>
-#include <vector>
-
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 
 namespace stap::apps {
 
 /// `stap_eval run`: tasks × methods × instances, resumable, over worker processes; then the report.
-int eval_run_command(const std::vector<std::string>& args);
+void add_eval_run_command(cli::Command& program);
 /// `stap_eval report DIR`: summary CSV, markdown table and bar charts from DIR's episode rows.
-int eval_report_command(const std::vector<std::string>& args);
-
-inline const std::vector<Command>& stap_eval_commands() {
-  static const std::vector<Command> commands{
-      {"run", "evaluate planners on tasks (resumable, parallel), then write the report", &eval_run_command},
-      {"report", "summarise the episodes of an evaluation directory (CSV, markdown, PNG)", &eval_report_command},
-  };
-  return commands;
-}
+void add_eval_report_command(cli::Command& program);
 
 }  // namespace stap::apps

@@ -1,8 +1,12 @@
 // stap_eval: `stap_eval <command> [options]`; the commands are in stap_eval_commands.hpp.
 
-#include "cli.hpp"
+#include "stap_cli/this_build.hpp"
 #include "stap_eval_commands.hpp"
 
 int main(int argc, char** argv) {
-  return stap::apps::run_subcommand("stap_eval", stap::apps::stap_eval_commands(), argc, argv);
+  stap::cli::Program program("stap_eval", "The planning evaluation: planners on tasks, and its report.",
+                             STAP_THIS_BUILD);
+  stap::apps::add_eval_run_command(program);
+  stap::apps::add_eval_report_command(program);
+  return program.run(argc, argv);
 }

@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <string>
 
 #include "evaluation.hpp"
+#include "stap_cli/cli.hpp"
 #include "stap_eval_commands.hpp"
 #include "stap_eval_report.hpp"
 
@@ -14,15 +17,14 @@ namespace stap::apps {
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: stap_eval report DIR [--command TEXT]
-
-Summarises the episodes in DIR/episodes*.csv per task and method: task success with its 95 % interval,
+constexpr const char* kAbout = R"(Summarises the episodes in DIR/episodes*.csv per task and method: task success with its 95 % interval,
 sub-goal completion, predicted success, planning time of the first plan (median, p90), failures by step and
-reason. Writes DIR/summary.csv, DIR/summary.md, DIR/task_success.png and DIR/subgoal_completion.png.
+reason. Writes DIR/summary.csv, DIR/summary.md, DIR/task_success.png and DIR/subgoal_completion.png.)";
 
-options:
-  --command TEXT   the command named in summary.md as the one that produced it (default: the recorded one)
-)";
+struct ReportOptions {
+  std::string directory;
+  std::string command;
+};
 
 }  // namespace
 
@@ -54,24 +56,24 @@ void write_evaluation_report(const std::string& directory, const std::string& co
             << rows.size() << " task-method rows)\n";
 }
 
-int eval_report_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_eval report", kUsage, args, [&] {
-    std::string directory, command;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      if (args[i] == "--command") command = option_value(args, i);
-      else if (!args[i].empty() && args[i][0] == '-') throw UsageError("unknown option '" + args[i] + "'");
-      else if (directory.empty()) directory = args[i];
-      else throw UsageError("one directory, please");
-    }
-    if (directory.empty()) throw UsageError("DIR is required");
-    if (!std::filesystem::is_directory(directory)) throw UsageError("'" + directory + "' is not a directory");
+void add_eval_report_command(cli::Command& program) {
+  auto o = std::make_shared<ReportOptions>();
+  cli::Command& c =
+      program.subcommand("report", "summarise the episodes of an evaluation directory (CSV, markdown, PNG)");
+  c.option("DIR", o->directory, "the evaluation directory").required().existing_directory();
+  c.option("--command", o->command,
+           "the command summary.md names as the one that produced it (empty: the one recorded in DIR)")
+      .value_name("TEXT");
+  c.footer(kAbout);
+  c.action([o] {
+    std::string command = o->command;
     if (command.empty()) {
-      std::ifstream recorded(std::filesystem::path(directory) / "command.txt");
+      std::ifstream recorded(std::filesystem::path(o->directory) / "command.txt");
       std::getline(recorded, command);
-      if (command.empty()) command = "stap_eval report " + directory;
+      if (command.empty()) command = "stap_eval report " + o->directory;
     }
-    write_evaluation_report(directory, command);
-    return 0;
+    write_evaluation_report(o->directory, command);
+    return cli::kExitSuccess;
   });
 }
 

@@ -12,12 +12,13 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "evaluation.hpp"
 #include "progress_bar.hpp"
 #include "stap_eval_commands.hpp"
@@ -26,27 +27,9 @@
 namespace stap::apps {
 namespace {
 
-constexpr const char* kUsage = R"(usage: stap_eval run --out DIR [options]
-
-Runs every (instance, task, method) episode not yet in DIR: generates the task's scene for the instance,
+constexpr const char* kAbout = R"(Runs every (instance, task, method) episode not yet in DIR: generates the task's scene for the instance,
 plans with the method (closed loop; the oracle open loop), executes in the simulator, appends one row to
-DIR/episodes.w<worker>.csv. Interrupt and re-run the same command to resume. Ends with `stap_eval report DIR`.
-
-options:
-  --out DIR            evaluation directory (created)
-  --tasks LIST         comma-separated task names, or "all" (default: the nine evaluation tasks)
-  --methods LIST       comma-separated methods (default: policy_cem); known: policy_cem, policy_shooting,
-                       random_cem, random_shooting, greedy, oracle, scod_policy_cem, lcb_policy_cem
-  --instances N        instances per task and method (default 100, as the reference)
-  --first-instance K   first instance (default 0); instance i uses scene seed i
-  --preset NAME        planner preset: cpu (default) or paper, or a .yaml file
-  --models DIR         skill library (default: $STAP_MODELS_DIR, else models)
-  --workers N          worker processes (default 2)
-  --threads N          rollout threads per worker (default 1)
-  --tasks-dir DIR      where the task files are
-  --command TEXT       the command summary.md names (default: this command line)
-  --quiet              no progress bar
-)";
+DIR/episodes.w<worker>.csv. Interrupt and re-run the same command to resume. Ends with `stap_eval report DIR`.)";
 
 const std::vector<std::string> kEvaluationTasks{
     "hook_reach_1",          "hook_reach_2",          "hook_reach_3",          "constrained_packing_1",
@@ -60,58 +43,13 @@ struct Options {
   int instances = 100;
   int first_instance = 0;
   std::string preset = "cpu";
-  std::string models = std::getenv("STAP_MODELS_DIR") != nullptr ? std::getenv("STAP_MODELS_DIR") : "models";
+  std::string models = "models";
   int workers = 2;
   int threads = 1;
   std::string tasks_dir;
   std::string command;
   bool quiet = false;
 };
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  if (out.empty()) throw UsageError("empty list '" + text + "'");
-  return out;
-}
-
-Options parse(const std::vector<std::string>& args) {
-  Options o;
-  std::string line = "stap_eval run";
-  for (const std::string& a : args) line += " " + a;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--out") o.out = option_value(args, i);
-    else if (a == "--tasks") {
-      const std::string v = option_value(args, i);
-      o.tasks = v == "all" ? kEvaluationTasks : split_list(v);
-    } else if (a == "--methods") o.methods = split_list(option_value(args, i));
-    else if (a == "--instances") o.instances = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--first-instance") o.first_instance = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--preset") o.preset = option_value(args, i);
-    else if (a == "--models") o.models = option_value(args, i);
-    else if (a == "--workers") o.workers = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--threads") o.threads = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--tasks-dir") o.tasks_dir = option_value(args, i);
-    else if (a == "--command") o.command = option_value(args, i);
-    else if (a == "--quiet") o.quiet = true;
-    else throw UsageError("unknown option '" + a + "'");
-  }
-  if (o.out.empty()) throw UsageError("--out DIR is required");
-  if (o.workers < 1 || o.workers > 64) throw UsageError("--workers must be 1..64");
-  if (o.threads < 1 || o.threads > 64) throw UsageError("--threads must be 1..64");
-  if (o.instances < 1) throw UsageError("--instances must be ≥ 1");
-  const auto& known = planning::planner_methods();
-  for (const std::string& m : o.methods) {
-    if (std::find(known.begin(), known.end(), m) == known.end()) throw UsageError("unknown method '" + m + "'");
-  }
-  if (o.command.empty()) o.command = line;
-  return o;
-}
 
 using Key = std::tuple<std::string, std::string, int>;
 
@@ -169,99 +107,120 @@ long count_rows(const std::string& directory) {
   return rows;
 }
 
+int eval_run(Options o, const std::string& command_line) {
+  if (o.tasks == std::vector<std::string>{"all"}) o.tasks = kEvaluationTasks;
+  if (o.command.empty()) o.command = command_line;
+  std::filesystem::create_directories(o.out);
+  // Everything that can be refused is checked here, before any worker starts.
+  // Keyed by the task's own name (a task may be given as a path), which is what the rows record.
+  std::map<std::string, sim::TaskSpec> tasks;
+  std::vector<std::string> task_names;
+  for (const std::string& t : o.tasks) {
+    sim::TaskSpec spec = sim::load_task(t, o.tasks_dir);
+    task_names.push_back(spec.name);
+    tasks.emplace(spec.name, std::move(spec));
+  }
+  const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
+  nn::SkillLibrary::load(o.models);
+  {
+    std::ofstream(std::filesystem::path(o.out) / "command.txt") << o.command << '\n';
+  }
+
+  std::set<Key> done;
+  for (const EpisodeRecord& r : read_evaluation_directory(o.out)) done.insert({r.task, r.method, r.instance});
+  std::vector<Item> items;  // instance-major: an interrupted run has every (task, method) equally far along
+  for (int i = o.first_instance; i < o.first_instance + o.instances; ++i) {
+    for (const std::string& t : task_names) {
+      for (const std::string& m : o.methods) {
+        if (!done.count({t, m, i})) items.push_back({t, m, i});
+      }
+    }
+  }
+  const long total = static_cast<long>(items.size());
+  std::cout << "stap_eval: " << total << " episodes to run (" << done.size() << " already in " << o.out << "), "
+            << o.workers << " workers, preset " << preset.name << "\n"
+            << std::flush;
+  const long before = count_rows(o.out);
+  int queue[2];
+  if (pipe(queue) != 0) throw std::runtime_error("pipe failed");
+  std::vector<pid_t> children;
+  for (int w = 0; w < o.workers && total > 0; ++w) {
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      close(queue[1]);
+      int status = 1;
+      try {
+        status = run_worker(o, items, w, queue[0], tasks);
+      } catch (const std::exception& e) {
+        std::cerr << "worker " << w << ": " << e.what() << "\n";
+      }
+      std::fflush(nullptr);
+      _exit(status);
+    }
+    children.push_back(pid);
+  }
+  close(queue[0]);
+  std::signal(SIGPIPE, SIG_IGN);  // workers that all died must not kill the feeder: it sees EPIPE and stops
+  // The queue: every item index once, then end-of-file (a thread, since a full pipe blocks until workers read).
+  std::thread feeder([&] {
+    for (std::uint32_t i = 0; i < items.size(); ++i) {
+      if (write(queue[1], &i, sizeof(i)) != static_cast<ssize_t>(sizeof(i))) break;
+    }
+    close(queue[1]);
+  });
+  ProgressBar bar;
+  const auto started = std::chrono::steady_clock::now();
+  int failures = 0;
+  while (!children.empty()) {
+    for (auto it = children.begin(); it != children.end();) {
+      int status = 0;
+      if (waitpid(*it, &status, WNOHANG) == *it) {
+        failures += (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? 0 : 1;
+        it = children.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (!o.quiet) {
+      const long finished = count_rows(o.out) - before;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", children.empty());
+    }
+    if (!children.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  feeder.join();
+  if (!o.quiet) bar.finish();
+  write_evaluation_report(o.out, o.command);
+  if (failures > 0) {
+    std::cerr << failures << " worker(s) failed; re-run the same command to resume\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
-int eval_run_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_eval run", kUsage, args, [&] {
-    const Options o = parse(args);
-    std::filesystem::create_directories(o.out);
-    // Everything that can be refused is checked here, before any worker starts.
-    // Keyed by the task's own name (a task may be given as a path), which is what the rows record.
-    std::map<std::string, sim::TaskSpec> tasks;
-    std::vector<std::string> task_names;
-    for (const std::string& t : o.tasks) {
-      sim::TaskSpec spec = sim::load_task(t, o.tasks_dir);
-      task_names.push_back(spec.name);
-      tasks.emplace(spec.name, std::move(spec));
-    }
-    const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
-    nn::SkillLibrary::load(o.models);
-    {
-      std::ofstream(std::filesystem::path(o.out) / "command.txt") << o.command << '\n';
-    }
-
-    std::set<Key> done;
-    for (const EpisodeRecord& r : read_evaluation_directory(o.out)) done.insert({r.task, r.method, r.instance});
-    std::vector<Item> items;  // instance-major: an interrupted run has every (task, method) equally far along
-    for (int i = o.first_instance; i < o.first_instance + o.instances; ++i) {
-      for (const std::string& t : task_names) {
-        for (const std::string& m : o.methods) {
-          if (!done.count({t, m, i})) items.push_back({t, m, i});
-        }
-      }
-    }
-    const long total = static_cast<long>(items.size());
-    std::cout << "stap_eval: " << total << " episodes to run (" << done.size() << " already in " << o.out << "), "
-              << o.workers << " workers, preset " << preset.name << "\n"
-              << std::flush;
-    const long before = count_rows(o.out);
-    int queue[2];
-    if (pipe(queue) != 0) throw std::runtime_error("pipe failed");
-    std::vector<pid_t> children;
-    for (int w = 0; w < o.workers && total > 0; ++w) {
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) {
-        close(queue[1]);
-        int status = 1;
-        try {
-          status = run_worker(o, items, w, queue[0], tasks);
-        } catch (const std::exception& e) {
-          std::cerr << "worker " << w << ": " << e.what() << "\n";
-        }
-        std::fflush(nullptr);
-        _exit(status);
-      }
-      children.push_back(pid);
-    }
-    close(queue[0]);
-    std::signal(SIGPIPE, SIG_IGN);  // workers that all died must not kill the feeder: it sees EPIPE and stops
-    // The queue: every item index once, then end-of-file (a thread, since a full pipe blocks until workers read).
-    std::thread feeder([&] {
-      for (std::uint32_t i = 0; i < items.size(); ++i) {
-        if (write(queue[1], &i, sizeof(i)) != static_cast<ssize_t>(sizeof(i))) break;
-      }
-      close(queue[1]);
-    });
-    ProgressBar bar;
-    const auto started = std::chrono::steady_clock::now();
-    int failures = 0;
-    while (!children.empty()) {
-      for (auto it = children.begin(); it != children.end();) {
-        int status = 0;
-        if (waitpid(*it, &status, WNOHANG) == *it) {
-          failures += (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? 0 : 1;
-          it = children.erase(it);
-        } else {
-          ++it;
-        }
-      }
-      if (!o.quiet) {
-        const long finished = count_rows(o.out) - before;
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", children.empty());
-      }
-      if (!children.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    }
-    feeder.join();
-    if (!o.quiet) bar.finish();
-    write_evaluation_report(o.out, o.command);
-    if (failures > 0) {
-      std::cerr << failures << " worker(s) failed; re-run the same command to resume\n";
-      return 1;
-    }
-    return 0;
-  });
+void add_eval_run_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c =
+      program.subcommand("run", "evaluate planners on tasks (resumable, parallel), then write the report");
+  c.out(o->out, "evaluation directory (created)").required();
+  c.option("--tasks", o->tasks, "task names (comma-separated or repeated), or all").delimiter(',').value_name("LIST");
+  c.option("--methods", o->methods, "methods (comma-separated or repeated)")
+      .delimiter(',')
+      .choices(planning::planner_methods());
+  c.option("--instances", o->instances, "instances per task and method (the reference: 100)").range(1, 1000000);
+  c.option("--first-instance", o->first_instance, "first instance; instance i uses scene seed i").range(0, 1e9);
+  c.option("--preset", o->preset, "planner preset: cpu or paper, or a .yaml file").value_name("NAME|FILE");
+  c.option("--models", o->models, "skill library directory").env("STAP_MODELS_DIR").value_name("DIR");
+  c.option("--workers", o->workers, "worker processes").range(1, 64);
+  c.threads(o->threads, "rollout threads per worker");
+  c.option("--tasks-dir", o->tasks_dir, "where the task files are (empty: the usual search)").value_name("DIR");
+  c.option("--command", o->command, "the command summary.md names (empty: this command line)").value_name("TEXT");
+  c.quiet(o->quiet);
+  c.footer(kAbout);
+  c.action([o, command = &c] { return eval_run(*o, command->command_line()); });
 }
 
 }  // namespace stap::apps

@@ -1,29 +1,22 @@
 #pragma once
 
 // The subcommands of the stap_train program (one source file each, stap_train_<name>.cpp), in the pattern
-// of stap_sim_commands.hpp.
+// of stap_sim_commands.hpp: `void add_<name>_command(cli::Command& program)` declares the subcommand, its
+// options and its action.
 
-#include <string>
-#include <vector>
-
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 
 namespace stap::apps {
 
 /// `stap_train skill NAME`: SAC on a skill's training distribution, resumable, writes models/<skill>/.
-int skill_command(const std::vector<std::string>& args);
+void add_skill_command(cli::Command& program);
 /// `stap_train dynamics NAME`: the skill's dynamics model from its replay buffer, installs models/<skill>/dynamics.*.
-int dynamics_command(const std::vector<std::string>& args);
+void add_dynamics_command(cli::Command& program);
 /// `stap_train uncertainty NAME --method ensemble|scod`: the critic ensemble or the SCOD factor cache.
-int uncertainty_command(const std::vector<std::string>& args);
-
-inline const std::vector<Command>& stap_train_commands() {
-  static const std::vector<Command> commands{
-      {"skill", "train a skill's policy and Q-functions with SAC (resumable)", &skill_command},
-      {"dynamics", "train a skill's dynamics model from its replay buffer (resumable)", &dynamics_command},
-      {"uncertainty", "train a skill's critic ensemble or fit its SCOD factors", &uncertainty_command},
-  };
-  return commands;
-}
+void add_uncertainty_command(cli::Command& program);
+/// `stap_train critic PRIMITIVE --data DIR`: the dataset pipeline's 8-head critic from the shards.
+void add_critic_command(cli::Command& program);
+/// `stap_train actor PRIMITIVE --data DIR`: the dataset pipeline's actor against the frozen critic.
+void add_actor_command(cli::Command& program);
 
 }  // namespace stap::apps

@@ -5,12 +5,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "progress_bar.hpp"
 #include "stap_nn/dynamics_trainer.hpp"
+#include "stap_nn/skill_dataset.hpp"
 #include "stap_train_commands.hpp"
 
 namespace stap::apps {
@@ -18,46 +20,42 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kUsage = R"(usage: stap_train dynamics NAME [options]
+constexpr const char* kAbout = R"(Trains the dynamics model of skill NAME (a residual MLP (96 + 4) -> 256 -> 256 -> 96) on the successful
+transitions of the skill's replay buffer (or of dataset shards, --data). Re-running the same command resumes
+from the last checkpoint.)";
 
-Trains the dynamics model of skill NAME (a residual MLP (96 + 4) -> 256 -> 256 -> 96) on the successful
-transitions of the skill's replay buffer. Re-running the same command resumes from the last checkpoint.
-
-options:
-  --replay FILE   the SAC replay buffer (default out/train/NAME/replay.safetensors)
-  --out DIR       run directory (default out/train/NAME/dynamics)
-  --models DIR    install into DIR/NAME/dynamics.* (default models); --no-install skips it
-  --steps N       gradient steps (default 750000, the reference)
-  --batch N       batch size (default 128: the reference's 512 over four skills)
-  --seed N        seed          --threads N   threads (results do not depend on it)
-  --quiet         no progress display
-)";
-
-int run(const std::vector<std::string>& args) {
-  if (args.empty() || args[0].empty() || args[0][0] == '-') throw UsageError("the skill NAME comes first");
-  const std::string skill = args[0];
-  std::string replay = "out/train/" + skill + "/replay.safetensors", out = "out/train/" + skill + "/dynamics";
-  std::string models = "models";
-  bool install = true, quiet = false;
+struct Options {
+  std::string skill, replay, data, out, models;
+  bool no_install = false, quiet = false;
   nn::DynamicsConfig config;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--replay") replay = option_value(args, i);
-    else if (a == "--out") out = option_value(args, i);
-    else if (a == "--models") models = option_value(args, i);
-    else if (a == "--no-install") install = false;
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--steps") config.training.train_steps = parse_count(a, option_value(args, i));
-    else if (a == "--batch") config.training.batch_size = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--seed") config.training.seed = parse_count(a, option_value(args, i));
-    else if (a == "--threads") config.training.num_threads = static_cast<int>(parse_count(a, option_value(args, i)));
-    else throw UsageError("unknown option '" + a + "'");
-  }
+};
+
+std::pair<nn::ReplayBuffer, SkillEnvironmentInfo> load_replay(const std::string& path) {
   nn::Json description;
-  const nn::ReplayBuffer buffer = nn::ReplayBuffer::load(replay, &description);
-  const SkillEnvironmentInfo environment = nn::environment_from_description(description);
-  if (environment.skill != skill) {
-    throw UsageError(replay + " is the replay buffer of '" + environment.skill + "', not '" + skill + "'");
+  nn::ReplayBuffer buffer = nn::ReplayBuffer::load(path, &description);
+  return {std::move(buffer), nn::environment_from_description(description)};
+}
+
+std::pair<nn::ReplayBuffer, SkillEnvironmentInfo> load_dataset_successes(const std::string& data,
+                                                                         const std::string& skill) {
+  const nn::SkillDataset dataset = nn::load_skill_dataset(data, skill, true);
+  std::fprintf(stderr, "dynamics %s: %lld successful of %lld transitions from %zu shards\n", skill.c_str(),
+               static_cast<long long>(dataset.successes()), static_cast<long long>(dataset.size()),
+               dataset.shards.size());
+  return {nn::successful_transitions(dataset), dataset.environment};
+}
+
+int run(const Options& o) {
+  const std::string& skill = o.skill;
+  const std::string& data = o.data;
+  const std::string replay = o.replay.empty() ? "out/train/" + skill + "/replay.safetensors" : o.replay;
+  const std::string out = !o.out.empty() ? o.out : "out/" + std::string(data.empty() ? "train/" : "dataset/") + skill + "/dynamics";
+  const std::string models = !o.models.empty() ? o.models : data.empty() ? "models" : "models/dataset";
+  const bool install = !o.no_install, quiet = o.quiet;
+  const nn::DynamicsConfig& config = o.config;
+  const auto [buffer, environment] = data.empty() ? load_replay(replay) : load_dataset_successes(data, skill);
+  if (data.empty() && environment.skill != skill) {
+    throw cli::UsageError(replay + " is the replay buffer of '" + environment.skill + "', not '" + skill + "'");
   }
   ProgressBar bar;
   nn::DynamicsTrainingOptions options;
@@ -88,8 +86,27 @@ int run(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int dynamics_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_train dynamics", kUsage, args, [&] { return run(args); });
+void add_dynamics_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c =
+      program.subcommand("dynamics", "train a skill's dynamics model from its replay buffer (resumable)");
+  c.option("NAME", o->skill, "the skill: pick, place, pull or push").required();
+  c.option("--replay", o->replay, "the SAC replay buffer (empty: out/train/NAME/replay.safetensors)")
+      .value_name("FILE");
+  c.option("--data", o->data, "instead: the successful transitions of the dataset shards DIR/NAME/shard_*")
+      .value_name("DIR");
+  c.out(o->out, "run directory (empty: out/train/NAME/dynamics, with --data out/dataset/NAME/dynamics)");
+  c.option("--models", o->models, "install into DIR/NAME/dynamics.* (empty: models, with --data models/dataset)")
+      .value_name("DIR");
+  c.flag("--no-install", o->no_install, "do not install the model");
+  c.option("--steps", o->config.training.train_steps, "gradient steps (the reference: 750000)").range(0, 1e12);
+  c.option("--batch", o->config.training.batch_size, "batch size (the reference's 512 over four skills)")
+      .range(1, 1 << 20);
+  c.option("--seed", o->config.training.seed, "seed").range(0, 9.2e18);
+  c.threads(o->config.training.num_threads, "threads (results do not depend on it)");
+  c.quiet(o->quiet);
+  c.footer(kAbout);
+  c.action([o] { return run(*o); });
 }
 
 }  // namespace stap::apps

@@ -7,15 +7,17 @@
 // the training wall time in its manifest, as <models>/<skill>/sac.{safetensors,json} (+ the curves and logs).
 
 #include <chrono>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "learning_curves.hpp"
 #include "progress_bar.hpp"
 #include "skill_training_config.hpp"
@@ -33,26 +35,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-const char* kUsage = R"(usage: stap_train skill NAME [options]
-
-Trains the policy and Q-functions of skill NAME (pick, place, pull, push) with SAC on its training
+constexpr const char* kAbout = R"(Trains the policy and Q-functions of skill NAME (pick, place, pull, push) with SAC on its training
 distribution (config/tasks/train_NAME.yaml). Re-running the same command resumes from the last checkpoint.
-
-options:
-  --config FILE         YAML with sections sac:, environment:, test: (keys as in `--describe`)
-  --out DIR             run directory (default out/train/NAME)
-  --models DIR          install the tested model into DIR/NAME/ (default models); --no-install skips it
-  --steps N             sac.train_steps
-  --warmup N            sac.warmup_episodes (heuristic-action episodes before training)
-  --batch N             sac.batch_size
-  --seed N              sac.seed
-  --threads N           sac.num_threads (results do not depend on it)
-  --eval-every N        sac.eval_every        --eval-episodes N   sac.eval_episodes
-  --checkpoint-every N  sac.checkpoint_every  --test-episodes N   test.episodes
-  --set KEY=VALUE       any key, e.g. --set sac.actor_learning_rate=3e-4 (repeatable)
-  --describe            print every key with its value and meaning, then exit
-  --quiet               no progress display
-)";
+Options given on the command line win over --config FILE, which wins over the defaults (--describe lists them).)";
 
 std::string yaml_text(const YAML::Node& node) {
   YAML::Emitter out;
@@ -94,82 +79,49 @@ class WallClock {
   double before_ = 0;
 };
 
+// A command-line shortcut for one config key (--steps for sac.train_steps, ...): applied only when given.
+struct Shortcut {
+  std::string key;
+  long value = 0;
+  cli::Option option;
+};
+
 struct Options {
   std::string skill;
   SkillTrainingConfig config;
+  std::string config_file;
+  std::vector<std::string> sets;  // KEY=VALUE
+  std::deque<Shortcut> shortcuts;  // stable addresses: the options write into them
   std::string out;
   std::string models = "models";
-  bool install = true;
+  bool no_install = false;
   bool describe = false;
   bool quiet = false;
 };
 
-Options parse(const std::vector<std::string>& args) {
-  Options o;
-  if (args.empty() || args[0].empty() || args[0][0] == '-') throw UsageError("the skill NAME comes first");
-  o.skill = args[0];
-  std::string config_file;
-  std::vector<std::pair<std::string, std::string>> sets;
-  auto set_count = [&](const std::string& key, std::size_t& i) {
-    const std::string& option = args[i];
-    sets.emplace_back(key, std::to_string(parse_count(option, option_value(args, i))));
-  };
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--config") {
-      config_file = option_value(args, i);
-    } else if (a == "--out") {
-      o.out = option_value(args, i);
-    } else if (a == "--models") {
-      o.models = option_value(args, i);
-    } else if (a == "--no-install") {
-      o.install = false;
-    } else if (a == "--steps") {
-      set_count("sac.train_steps", i);
-    } else if (a == "--warmup") {
-      set_count("sac.warmup_episodes", i);
-    } else if (a == "--batch") {
-      set_count("sac.batch_size", i);
-    } else if (a == "--seed") {
-      set_count("sac.seed", i);
-    } else if (a == "--threads") {
-      set_count("sac.num_threads", i);
-    } else if (a == "--eval-every") {
-      set_count("sac.eval_every", i);
-    } else if (a == "--eval-episodes") {
-      set_count("sac.eval_episodes", i);
-    } else if (a == "--checkpoint-every") {
-      set_count("sac.checkpoint_every", i);
-    } else if (a == "--test-episodes") {
-      set_count("test.episodes", i);
-    } else if (a == "--set") {
-      const std::string& kv = option_value(args, i);
-      const std::size_t eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw UsageError("--set: expected KEY=VALUE, got '" + kv + "'");
-      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (a == "--describe") {
-      o.describe = true;
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else {
-      throw UsageError("unknown option '" + a + "'");
-    }
-  }
-  if (!config_file.empty()) {
+// The config of the run: the defaults, then --config FILE, then the shortcuts and --set given.
+void resolve(Options& o) {
+  if (!o.config_file.empty()) {
     YAML::Node root;
     try {
-      root = YAML::LoadFile(config_file);
+      root = YAML::LoadFile(o.config_file);
     } catch (const YAML::Exception& e) {
-      throw ConfigError("", config_file + ": " + e.what());
+      throw ConfigError("", o.config_file + ": " + e.what());
     }
     config::load_config(root, o.config);  // overlays the defaults
   }
-  for (const auto& [key, value] : sets) o.config = config::set_config_key(o.config, key, YAML::Load(value));
+  for (const Shortcut& s : o.shortcuts) {
+    if (s.option.given()) o.config = config::set_config_key(o.config, s.key, YAML::Node(s.value));
+  }
+  for (const std::string& kv : o.sets) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw cli::UsageError("--set: expected KEY=VALUE, got '" + kv + "'");
+    o.config = config::set_config_key(o.config, kv.substr(0, eq), YAML::Load(kv.substr(eq + 1)));
+  }
   o.config.environment.skill = o.skill;
   o.config = config::set_config_key(o.config, "environment.skill", YAML::Node(o.skill));  // validates the name
   o.config.sac.validate();
   if (o.out.empty()) o.out = "out/train/" + o.skill;
-  return o;
 }
 
 // A resumed run must keep the environment and the test of the run it continues (the trainer checks sac:).
@@ -293,7 +245,7 @@ int run(const Options& o) {
   const double wall_seconds = wall.total();
   wall.save();
   const nn::ModelManifest manifest = nn::read_manifest(trainer.model_stem());
-  if (o.install) install(o, trainer, wall_seconds);
+  if (!o.no_install) install(o, trainer, wall_seconds);
   print_summary(o, manifest, wall_seconds);
   const sim::SkillEnvironmentTiming& t = environment.timing();
   std::printf("this process: %ld episodes, %.1f ms/reset, %.1f ms/step\n", t.steps,
@@ -303,8 +255,44 @@ int run(const Options& o) {
 
 }  // namespace
 
-int skill_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_train skill", kUsage, args, [&] { return run(parse(args)); });
+void add_skill_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c = program.subcommand("skill", "train a skill's policy and Q-functions with SAC (resumable)");
+  c.option("NAME", o->skill, "the skill: pick, place, pull or push").required();
+  c.option("--config", o->config_file, "YAML with sections sac:, environment:, test: (keys as in --describe)")
+      .existing_file()
+      .value_name("FILE");
+  c.out(o->out, "run directory (empty: out/train/NAME)");
+  c.option("--models", o->models, "install the tested model into DIR/NAME/").value_name("DIR");
+  c.flag("--no-install", o->no_install, "do not install the model");
+  const SkillTrainingConfig defaults;
+  const auto shortcut = [&](const char* name, const std::string& key, long value, const std::string& help,
+                            double min, double max) {
+    Shortcut& s = o->shortcuts.emplace_back(Shortcut{key, value, cli::Option()});
+    s.option = c.option(name, s.value, key + ": " + help).range(min, max).value_name("N");
+  };
+  shortcut("--steps", "sac.train_steps", defaults.sac.train_steps, "training steps", 0, 1e12);
+  shortcut("--warmup", "sac.warmup_episodes", defaults.sac.warmup_episodes, "heuristic-action episodes first", 0,
+           1e9);
+  shortcut("--batch", "sac.batch_size", defaults.sac.batch_size, "transitions per update", 1, 1 << 20);
+  shortcut("--seed", "sac.seed", defaults.sac.seed, "seed of the whole run", 0, 9.2e18);
+  shortcut("--threads", "sac.num_threads", defaults.sac.num_threads, "threads (results do not depend on it)", 1,
+           256);
+  shortcut("--eval-every", "sac.eval_every", defaults.sac.eval_every, "evaluate every N steps (0: at the end)", 0,
+           1e12);
+  shortcut("--eval-episodes", "sac.eval_episodes", defaults.sac.eval_episodes, "episodes per evaluation", 0, 1e7);
+  shortcut("--checkpoint-every", "sac.checkpoint_every", defaults.sac.checkpoint_every,
+           "checkpoint every N steps (0: at the end)", 0, 1e12);
+  shortcut("--test-episodes", "test.episodes", defaults.test.episodes, "held-out test episodes", 0, 1e7);
+  c.option("--set", o->sets, "KEY=VALUE for any key, e.g. sac.actor_learning_rate=3e-4 (repeatable)")
+      .value_name("KEY=VALUE");
+  c.flag("--describe", o->describe, "print every key with its value and meaning, then exit");
+  c.quiet(o->quiet);
+  c.footer(kAbout);
+  c.action([o] {
+    resolve(*o);
+    return run(*o);
+  });
 }
 
 }  // namespace stap::apps

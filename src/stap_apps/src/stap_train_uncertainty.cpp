@@ -14,10 +14,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "stap_cli/cli.hpp"
 #include "progress_bar.hpp"
 #include "skill_training_config.hpp"
 #include "stap_nn/dynamics_trainer.hpp"
@@ -39,27 +40,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kUsage = R"(usage: stap_train uncertainty NAME --method ensemble|scod [options]
-
-options:
-  --replay FILE   the SAC replay buffer (default out/train/NAME/replay.safetensors)
-  --out DIR       run directory of the ensemble (default out/train/NAME/ensemble)
-  --models DIR    skill library (default models): scod reads DIR/NAME/sac.*, ensemble installs DIR/NAME/ensemble.*
-  --cache DIR     SCOD factor cache (default $XDG_CACHE_HOME/stap/scod or ~/.cache/stap/scod)
-  --members N     ensemble size (default 4)        --steps N    gradient steps per member (default 20000)
-  --samples N     transitions drawn from the buffer (ensemble 100000, scod 10000)
-  --seed N        seed                             --threads N  threads
-  --quiet         no progress display
-
-the OOD figure of an ensemble (after installing it; with --evaluate-only instead of training):
-  --evaluate-only     only measure the installed DIR/NAME/ensemble.* and add the figure to its manifest
-  --ood-task FILE     OOD scenes, drawn with every tippable box tipped (default: ood/ood_NAME.yaml in the
-                      tasks directory)
-  --ood-episodes N    scenes of each kind: held-out training scenes and OOD scenes (default 1000)
-  --no-ood            skip the figure
-The environment is the skill's (DIR/NAME/config.yaml when present); held-out scenes use seeds of a stream
-that training and testing never use (the SAC trainer: derive_seed(seed, 1 | 2, j), its test: 5 | 6).
-)";
+constexpr const char* kAbout = R"(The environment is the skill's (DIR/NAME/config.yaml when present); held-out scenes use seeds of a stream
+that training and testing never use (the SAC trainer: derive_seed(seed, 1 | 2, j), its test: 5 | 6).)";
 
 std::string default_cache() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/stap/scod";
@@ -212,41 +194,37 @@ void evaluate_ood(const std::string& models, const std::string& skill, const Ood
               per_variant.c_str(), nn::model_paths(stem).manifest.c_str());
 }
 
-int run(const std::vector<std::string>& args) {
-  if (args.empty() || args[0].empty() || args[0][0] == '-') throw UsageError("the skill NAME comes first");
-  const std::string skill = args[0];
-  std::string method, replay = "out/train/" + skill + "/replay.safetensors", out = "out/train/" + skill + "/ensemble";
-  std::string models = "models", cache = default_cache();
-  bool quiet = false, evaluate_only = false;
-  long samples = -1;
+struct Options {
+  std::string skill, method, replay, out, models = "models", cache = default_cache();
+  bool quiet = false, evaluate_only = false, no_ood = false;
+  long samples = 0;  // 0: the method's default
+  std::int64_t seed = 0;
+  cli::Option seed_option;  // --seed: applied to both methods only when given
   OodOptions ood;
   nn::EnsembleConfig ensemble;
   nn::ScodConfig scod;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--method") method = option_value(args, i);
-    else if (a == "--replay") replay = option_value(args, i);
-    else if (a == "--out") out = option_value(args, i);
-    else if (a == "--models") models = option_value(args, i);
-    else if (a == "--cache") cache = option_value(args, i);
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--evaluate-only") evaluate_only = true;
-    else if (a == "--ood-task") ood.task = option_value(args, i);
-    else if (a == "--ood-episodes") ood.episodes = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--no-ood") ood.enabled = false;
-    else if (a == "--members") ensemble.members = static_cast<int>(parse_count(a, option_value(args, i)));
-    else if (a == "--steps") ensemble.training.train_steps = parse_count(a, option_value(args, i));
-    else if (a == "--samples") samples = parse_count(a, option_value(args, i));
-    else if (a == "--seed") ensemble.training.seed = scod.seed = parse_count(a, option_value(args, i));
-    else if (a == "--threads") ensemble.training.num_threads = static_cast<int>(parse_count(a, option_value(args, i)));
-    else throw UsageError("unknown option '" + a + "'");
+};
+
+int run(Options o) {
+  const std::string skill = o.skill;
+  const std::string method = o.method;
+  const std::string replay = o.replay.empty() ? "out/train/" + skill + "/replay.safetensors" : o.replay;
+  const std::string out = o.out.empty() ? "out/train/" + skill + "/ensemble" : o.out;
+  const std::string& models = o.models;
+  const std::string& cache = o.cache;
+  const bool quiet = o.quiet, evaluate_only = o.evaluate_only;
+  const long samples = o.samples;
+  OodOptions ood = o.ood;
+  ood.enabled = !o.no_ood;
+  nn::EnsembleConfig ensemble = o.ensemble;
+  nn::ScodConfig scod = o.scod;
+  if (o.seed_option.given()) ensemble.training.seed = scod.seed = o.seed;
+  if (method == "scod" && evaluate_only) {
+    throw cli::UsageError("--evaluate-only measures an ensemble (--method ensemble)");
   }
-  if (method != "ensemble" && method != "scod") throw UsageError("--method must be ensemble or scod");
-  if (method == "scod" && evaluate_only) throw UsageError("--evaluate-only measures an ensemble (--method ensemble)");
-  if (ood.episodes < 1) throw UsageError("--ood-episodes must be at least 1");
   ood.seed = static_cast<std::uint64_t>(ensemble.training.seed);
   if (evaluate_only) {
-    if (!ood.enabled) throw UsageError("--evaluate-only with --no-ood has nothing to do");
+    if (!ood.enabled) throw cli::UsageError("--evaluate-only with --no-ood has nothing to do");
     evaluate_ood(models, skill, ood, quiet);
     return 0;
   }
@@ -303,8 +281,38 @@ int run(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int uncertainty_command(const std::vector<std::string>& args) {
-  return run_guarded("stap_train uncertainty", kUsage, args, [&] { return run(args); });
+void add_uncertainty_command(cli::Command& program) {
+  auto o = std::make_shared<Options>();
+  cli::Command& c = program.subcommand("uncertainty", "train a skill's critic ensemble or fit its SCOD factors");
+  c.option("NAME", o->skill, "the skill: pick, place, pull or push").required();
+  c.option("--method", o->method, "ensemble: train a critic ensemble; scod: fit the SCOD factor cache")
+      .required()
+      .choices({"ensemble", "scod"});
+  c.option("--replay", o->replay, "the SAC replay buffer (empty: out/train/NAME/replay.safetensors)")
+      .value_name("FILE");
+  c.out(o->out, "run directory of the ensemble (empty: out/train/NAME/ensemble)");
+  c.option("--models", o->models, "skill library: scod reads DIR/NAME/sac.*, ensemble installs DIR/NAME/ensemble.*")
+      .value_name("DIR");
+  c.option("--cache", o->cache, "SCOD factor cache ($XDG_CACHE_HOME/stap/scod or ~/.cache/stap/scod)")
+      .value_name("DIR");
+  c.option("--members", o->ensemble.members, "ensemble size").range(2, 64);
+  c.option("--steps", o->ensemble.training.train_steps, "gradient steps per member").range(0, 1e12);
+  c.option("--samples", o->samples, "transitions drawn from the buffer (0: ensemble 100000, scod 10000)")
+      .range(0, 1e12);
+  o->seed = o->ensemble.training.seed;
+  o->seed_option = c.option("--seed", o->seed, "seed (of the ensemble and of SCOD)").range(0, 9.2e18);
+  c.threads(o->ensemble.training.num_threads, "threads");
+  c.quiet(o->quiet);
+  c.flag("--evaluate-only", o->evaluate_only,
+         "only measure the installed DIR/NAME/ensemble.* on OOD scenes and add the figure to its manifest");
+  c.option("--ood-task", o->ood.task,
+           "OOD scenes, drawn with every tippable box tipped (empty: ood/ood_NAME.yaml in the tasks directory)")
+      .value_name("FILE");
+  c.option("--ood-episodes", o->ood.episodes, "scenes of each kind: held-out training scenes and OOD scenes")
+      .range(1, 1e7);
+  c.flag("--no-ood", o->no_ood, "skip the OOD figure");
+  c.footer(kAbout);
+  c.action([o] { return run(*o); });
 }
 
 }  // namespace stap::apps

@@ -30,5 +30,5 @@ set +e
 "$stap_eval" run --out "$out" --methods teleport > "$out.log" 2>&1; status=$?
 set -e
 [ "$status" -eq 2 ] || fail "an unknown method must give status 2, got $status"
-grep -q "unknown method 'teleport'" "$out.log" || fail "the message must name the method"
+grep -q -- "--methods: .*teleport" "$out.log" || { cat "$out.log"; fail "the message must name the option and the method"; }
 echo "stap_eval smoke test passed"
