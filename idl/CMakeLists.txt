@@ -54,6 +54,10 @@ target_include_directories(stap_interfaces PUBLIC
   $<INSTALL_INTERFACE:include/stap_interfaces/msg>)
 target_include_directories(stap_interfaces PRIVATE ${CODEC_DIR})
 target_link_libraries(stap_interfaces PUBLIC fastrtps fastcdr yaml-cpp)
+# What every generated source parses (stap_cmake's STAP_PCH).
+_stap_precompile(stap_interfaces <array> <bitset> <map> <string> <utility> <vector> <fastcdr/Cdr.h>
+  <fastcdr/FastBuffer.h> <fastcdr/exceptions/BadParamException.h> <fastdds/dds/topic/TopicDataType.hpp>
+  <fastrtps/utils/fixed_size_string.hpp> <fastrtps/utils/md5.h> <yaml-cpp/yaml.h>)
 install(TARGETS stap_interfaces EXPORT stap_interfacesTargets LIBRARY DESTINATION lib INCLUDES DESTINATION include)
 install(FILES ${GEN_HEADERS} DESTINATION include/stap_interfaces/msg)
 install(FILES ${CODEC_DIR}/yaml_codec.hpp DESTINATION include/stap_interfaces)

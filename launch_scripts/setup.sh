@@ -11,8 +11,8 @@ set -euo pipefail
 . "$(dirname "$0")/common.sh"
 
 PACKAGES=(
-  # toolchain and build tools
-  g++ cmake make pkgconf python3 git
+  # toolchain and build tools (ccache and lld: stap_cmake compiles through ccache and links with lld when present)
+  g++ cmake make pkgconf python3 git ccache lld
   colcon python3-colcon-cmake python3-colcon-test-result python3-colcon-metadata python3-colcon-defaults
   python3-colcon-package-selection python3-colcon-parallel-executor python3-colcon-output
   python3-colcon-library-path python3-colcon-recursive-crawl python3-colcon-bash python3-colcon-package-information

@@ -9,7 +9,8 @@ find_package(stap_dds REQUIRED)
 
 stap_add_library(diagnostics_components
   SOURCES src/echo_server.cpp src/relay.cpp
-  PUBLIC_DEPS stap_dds::stap_dds)
+  PUBLIC_DEPS stap_dds::stap_dds
+  PCH ${STAP_PCH_DDS})
 # The registration lives in static initialisers; keep the library linked into the mains even though they
 # reference no symbol of it.
 stap_add_executable(echo_server_main SOURCES src/echo_server_main.cpp

@@ -14,7 +14,8 @@ find_package(planner_server REQUIRED)
 stap_add_library(executive_components
   SOURCES src/sim_server_task.cpp src/remote_planner.cpp src/executive.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_planning::stap_planning stap_render::stap_render
-              sim_server::sim_server_components planner_server::planner_server_components)
+              sim_server::sim_server_components planner_server::planner_server_components
+  PCH ${STAP_PCH_DDS} <Eigen/Dense> <nlohmann/json.hpp>)
 stap_add_executable(executive_main SOURCES src/executive_main.cpp
   LIBS -Wl,--no-as-needed executive_components -Wl,--as-needed)
 

@@ -11,7 +11,8 @@ find_package(stap_cli REQUIRED)
 
 stap_add_library(motion_server_components
   SOURCES src/transit_service.cpp src/motion_server.cpp
-  PUBLIC_DEPS stap_dds::stap_dds stap_motion::stap_motion)
+  PUBLIC_DEPS stap_dds::stap_dds stap_motion::stap_motion
+  PCH ${STAP_PCH_DDS})
 # The registration lives in static initialisers; keep the library linked into the main.
 stap_add_executable(motion_server_main SOURCES src/motion_server_main.cpp
   LIBS -Wl,--no-as-needed motion_server_components -Wl,--as-needed)

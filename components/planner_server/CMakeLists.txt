@@ -14,7 +14,8 @@ find_package(skill_server REQUIRED)
 stap_add_library(planner_server_components
   SOURCES src/conversions.cpp src/skill_server_models.cpp src/planning_service.cpp src/planner_server.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_planning::stap_planning sim_server::sim_server_components
-              skill_server::skill_server_components)
+              skill_server::skill_server_components
+  PCH ${STAP_PCH_DDS} <Eigen/Dense> <nlohmann/json.hpp>)
 stap_add_executable(planner_server_main SOURCES src/planner_server_main.cpp
   LIBS -Wl,--no-as-needed planner_server_components -Wl,--as-needed)
 

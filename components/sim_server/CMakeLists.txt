@@ -10,7 +10,8 @@ find_package(stap_sim REQUIRED)
 
 stap_add_library(sim_server_components
   SOURCES src/conversions.cpp src/sim_server.cpp
-  PUBLIC_DEPS stap_dds::stap_dds stap_sim::stap_sim)
+  PUBLIC_DEPS stap_dds::stap_dds stap_sim::stap_sim
+  PCH ${STAP_PCH_DDS})
 stap_add_executable(sim_server_main SOURCES src/sim_server_main.cpp
   LIBS -Wl,--no-as-needed sim_server_components -Wl,--as-needed)
 

@@ -10,7 +10,8 @@ find_package(stap_nn REQUIRED)
 
 stap_add_library(skill_server_components
   SOURCES src/conversions.cpp src/skill_service.cpp src/skill_server.cpp
-  PUBLIC_DEPS stap_dds::stap_dds stap_nn::stap_nn)
+  PUBLIC_DEPS stap_dds::stap_dds stap_nn::stap_nn
+  PCH ${STAP_PCH_DDS} <Eigen/Dense> <nlohmann/json.hpp>)
 # The registration lives in static initialisers; keep the library linked into the main.
 stap_add_executable(skill_server_main SOURCES src/skill_server_main.cpp
   LIBS -Wl,--no-as-needed skill_server_components -Wl,--as-needed)

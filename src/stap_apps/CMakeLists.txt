@@ -17,21 +17,24 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 # stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
 stap_add_executable(stap_sim
   SOURCES src/stap_sim_main.cpp src/stap_sim_sample.cpp src/stap_sim_run.cpp
-  LIBS stap_cli::stap_cli stap_sim::stap_sim stap_render::stap_render stap_core::stap_core)
+  LIBS stap_cli::stap_cli stap_sim::stap_sim stap_render::stap_render stap_core::stap_core
+  PCH ${STAP_PCH_CORE})
 
 # stap_train: `stap_train skill NAME ...` (SAC for one skill, resumable; installs models/<skill>/).
 stap_add_executable(stap_train
   SOURCES src/stap_train_main.cpp src/stap_train_skill.cpp src/stap_train_dynamics.cpp src/stap_train_uncertainty.cpp
     src/stap_train_critic.cpp src/stap_train_actor.cpp
     src/progress_bar.cpp src/learning_curves.cpp
-  LIBS stap_cli::stap_cli stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs)
+  LIBS stap_cli::stap_cli stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs
+  PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
 # stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel), `stap_eval report DIR`.
 stap_add_executable(stap_eval
   SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp
     src/evaluation_charts.cpp src/progress_bar.cpp
   LIBS stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
-    opencv_imgproc)
+    opencv_imgproc
+  PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
 # stap_data: `stap_data generate PRIMITIVE` (labelled-execution shards over worker processes, resumable),
 # `stap_data summary PRIMITIVE` (per call type: executions, success rate, failure reasons).

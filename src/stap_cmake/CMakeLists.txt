@@ -7,4 +7,5 @@ install(FILES
   cmake/stap_conventions.cmake
   cmake/stap_package_config.cmake.in
   cmake/stap_build_info.cmake
+  cmake/stap_build_speed.cmake
   DESTINATION share/stap_cmake/cmake)

@@ -9,7 +9,8 @@ find_package(yaml-cpp REQUIRED)
 file(GLOB STAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_core
   SOURCES ${STAP_CORE_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen yaml-cpp)
+  PUBLIC_DEPS Eigen3::Eigen yaml-cpp
+  PCH ${STAP_PCH_CORE})
 target_link_libraries(stap_core PRIVATE ${CMAKE_DL_LIBS})  # dladdr: where an installed library lives
 
 include(CTest)

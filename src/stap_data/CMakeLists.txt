@@ -13,7 +13,8 @@ find_package(stap_nn REQUIRED)
 file(GLOB STAP_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_data
   SOURCES ${STAP_DATA_SOURCES}
-  PUBLIC_DEPS stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core)
+  PUBLIC_DEPS stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core
+  PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
 include(CTest)
 file(GLOB STAP_DATA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)

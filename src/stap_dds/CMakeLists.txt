@@ -17,7 +17,8 @@ stap_add_library(stap_dds
   SOURCES src/participant.cpp src/qos.cpp src/names.cpp src/service_status.cpp src/client_id.cpp
           src/parameters.cpp src/component.cpp src/component_registry.cpp src/component_main.cpp
   PUBLIC_DEPS stap_interfaces::stap_interfaces stap_core::stap_core stap_cli::stap_cli fastrtps Threads::Threads
-    ${CMAKE_DL_LIBS})
+    ${CMAKE_DL_LIBS}
+  PCH ${STAP_PCH_DDS})
 target_compile_definitions(stap_dds PRIVATE
   STAP_DDS_INSTALLED_PROFILES_FILE="${CMAKE_INSTALL_PREFIX}/share/stap_dds/dds/loopback.xml"
   STAP_DDS_SOURCE_PROFILES_FILE="${PROFILE_DIR}/loopback.xml")

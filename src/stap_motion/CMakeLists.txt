@@ -16,7 +16,8 @@ file(GLOB STAP_MOTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 stap_add_library(stap_motion
   SOURCES ${STAP_MOTION_SOURCES}
   PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen
-  PRIVATE_DEPS PkgConfig::ODE ${OMPL_LIBRARIES})
+  PRIVATE_DEPS PkgConfig::ODE ${OMPL_LIBRARIES}
+  PCH ${STAP_PCH_CORE})
 target_include_directories(stap_motion SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_compile_definitions(stap_motion PRIVATE ${ODE_PRECISION})
 # libompl is built without -march=native: keep this file's inline (Eigen) instantiations out of the dynamic

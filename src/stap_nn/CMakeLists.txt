@@ -13,7 +13,8 @@ find_package(nlohmann_json 3.11 REQUIRED)
 file(GLOB STAP_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_nn
   SOURCES ${STAP_NN_SOURCES}
-  PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
+  PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 # Model manifests record the git revision of the build: src/build_info.cpp includes stap_cmake's
 # "stap_build_info.h", rewritten at build time on every build.
 

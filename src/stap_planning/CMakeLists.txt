@@ -12,7 +12,8 @@ find_package(stap_nn REQUIRED)
 file(GLOB STAP_PLANNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_planning
   SOURCES ${STAP_PLANNING_SOURCES}
-  PUBLIC_DEPS stap_nn::stap_nn stap_core::stap_core)
+  PUBLIC_DEPS stap_nn::stap_nn stap_core::stap_core
+  PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 target_link_libraries(stap_planning PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(stap_planning PRIVATE
   STAP_PLANNING_SOURCE_PLANNERS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/planners")

@@ -13,7 +13,8 @@ file(GLOB STAP_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 stap_add_library(stap_render
   SOURCES ${STAP_RENDER_SOURCES}
   PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen opencv_core
-  PRIVATE_DEPS stap_motion::stap_motion opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS stap_motion::stap_motion opencv_imgproc opencv_imgcodecs
+  PCH ${STAP_PCH_CORE} <opencv2/core.hpp> <opencv2/imgproc.hpp>)
 
 # `stap_render_demo OUTDIR`: a hand-built Hook Reach scene and a fake 4-step sequence, written as PNGs.
 stap_add_executable(stap_render_demo

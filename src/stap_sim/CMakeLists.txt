@@ -16,7 +16,8 @@ file(GLOB STAP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 stap_add_library(stap_sim
   SOURCES ${STAP_SIM_SOURCES}
   PUBLIC_DEPS stap_core::stap_core stap_motion::stap_motion Eigen3::Eigen
-  PRIVATE_DEPS PkgConfig::ODE)
+  PRIVATE_DEPS PkgConfig::ODE
+  PCH ${STAP_PCH_CORE})
 target_compile_definitions(stap_sim PRIVATE ${ODE_PRECISION})
 
 include(CTest)

@@ -9,7 +9,8 @@ find_package(stap_cli REQUIRED)
 file(GLOB STAP_SYMBOLIC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 stap_add_library(stap_symbolic
   SOURCES ${STAP_SYMBOLIC_SOURCES}
-  PUBLIC_DEPS stap_core::stap_core)
+  PUBLIC_DEPS stap_core::stap_core
+  PCH ${STAP_PCH_CORE})
 
 stap_add_executable(stap_symbolic_cli
   SOURCES app/stap_symbolic_main.cpp

@@ -1,9 +1,13 @@
 # Conventions every STAP package follows. Include through find_package(stap_cmake REQUIRED).
 #
-#   stap_add_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-#       Shared library NAME with include/ as its public header root, exported as <project>::NAME.
-#   stap_add_gtests(SOURCES ... LIBS ... [ENVIRONMENT ...] [TIMEOUT s])
-#       One gtest executable per source file, discovered into CTest.
+#   stap_add_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [PCH header ...])
+#       Shared library NAME with include/ as its public header root, exported as <project>::NAME. PCH: headers
+#       to precompile (e.g. ${STAP_PCH_CORE}, see stap_build_speed.cmake); the package's tests reuse the list.
+#   stap_add_executable(NAME SOURCES ... LIBS ... [PCH header ...])
+#       An installed program; PCH as for libraries (worth it for programs of several sources).
+#   stap_add_gtests(SOURCES ... LIBS ... [ENVIRONMENT ...] [TIMEOUT s] [PCH header ...])
+#       One gtest executable per source file, discovered into CTest; all of them share one precompiled header
+#       (gtest, gmock, the library's PCH list and this PCH list).
 #   stap_add_benchmark(NAME SOURCES ... LIBS ...)
 #       A Google Benchmark executable, installed to lib/<project>/ (run by launch_scripts/bench.sh, not by tests).
 #   stap_install_package([DEPENDENCIES pkg ...] [EXTRA_CONFIG text])
@@ -38,6 +42,8 @@ set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_LIBDIR lib)
+
+include(${CMAKE_CURRENT_LIST_DIR}/stap_build_speed.cmake)  # ccache, precompiled headers, lld
 
 set(_STAP_BUILD_INFO_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/stap_build_info.cmake)
 find_package(Git QUIET)
@@ -78,7 +84,7 @@ function(_stap_apply_flags target)
 endfunction()
 
 function(stap_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PCH" ${ARGN})
   add_library(${name} SHARED ${ARG_SOURCES})
   add_library(${PROJECT_NAME}::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC
@@ -86,21 +92,24 @@ function(stap_add_library name)
     $<INSTALL_INTERFACE:include>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   _stap_apply_flags(${name})
+  _stap_precompile(${name} ${ARG_PCH})
+  set(_STAP_LIBRARY_PCH ${ARG_PCH} PARENT_SCOPE)  # the package's tests precompile the same headers
   install(TARGETS ${name} EXPORT ${PROJECT_NAME}Targets
     LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin
     INCLUDES DESTINATION include)
 endfunction()
 
 function(stap_add_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PCH" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   _stap_apply_flags(${name})
+  _stap_precompile(${name} ${ARG_PCH})
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
 function(stap_add_gtests)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;ENVIRONMENT;PCH" ${ARGN})
   if(NOT BUILD_TESTING)
     return()
   endif()
@@ -109,13 +118,18 @@ function(stap_add_gtests)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
+  list(GET ARG_SOURCES 0 first_source)
+  get_filename_component(first_test ${first_source} NAME_WE)
   foreach(source ${ARG_SOURCES})
     get_filename_component(test_name ${source} NAME_WE)
     add_executable(${test_name} ${source})
     target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
     _stap_apply_flags(${test_name})
-    # No XML_OUTPUT_DIR: colcon test-result would count every test twice.
+    _stap_precompile_test(${test_name} ${first_test} ${_STAP_LIBRARY_PCH} ${ARG_PCH})
+    # No XML_OUTPUT_DIR: colcon test-result would count every test twice. PRE_TEST: the test list is read
+    # when ctest runs, not by running every test binary at build time.
     gtest_discover_tests(${test_name}
+      DISCOVERY_MODE PRE_TEST
       DISCOVERY_TIMEOUT 60
       PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${ARG_ENVIRONMENT}")
   endforeach()
