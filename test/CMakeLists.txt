@@ -15,5 +15,8 @@ if(BUILD_TESTING)
   set_tests_properties(stapctl_graph PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=91")
   add_test(NAME sim_server_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_sim_server.sh ${ROOT})
   set_tests_properties(sim_server_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=92")
+  # --help, unknown options and --version of every command the README shows; its quick commands run for real.
+  add_test(NAME cli_of_readme_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_cli.sh ${ROOT})
+  set_tests_properties(cli_of_readme_commands PROPERTIES TIMEOUT 300 ENVIRONMENT "STAP_DOMAIN_ID=93")
 endif()
 install(FILES package.xml DESTINATION share/${PROJECT_NAME})

@@ -13,5 +13,8 @@
   <test_depend>skill_server</test_depend>
   <test_depend>planner_server</test_depend>
   <test_depend>executive</test_depend>
+  <test_depend>motion_server</test_depend>
+  <test_depend>stap_render</test_depend>
+  <test_depend>stap_apps</test_depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -265,6 +265,9 @@ Program::Program(const std::string& name, const std::string& description, const 
   registry_ = owned_registry_.get();
   // Every option shows its default in --help; subcommands inherit these settings when they are created.
   root_->option_defaults()->always_capture_default();
+  // A repeated option takes its last value, as scripts that append to a base command line expect (list
+  // options keep every value).
+  root_->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   root_->get_formatter()->column_width(36);
   root_->set_version_flag("--version", name + " " + build.git_revision + " (" + build.build_type + ")");
 }
@@ -288,7 +291,18 @@ int Program::run_parsed(const std::function<void()>& parse) {
     parse();
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return root_->exit(e);  // --help, --version: printed on stdout
-    usage_error(chosen_command(root_.get()), e.what());
+    // CLI11 checks required options before it reports unknown ones; name the unknown ones first, since a
+    // misspelt option is the likelier cause ("--tsk x" would otherwise read "--task is required").
+    std::string unknown;
+    for (const std::string& extra : root_->remaining(true)) {
+      const auto pass = registry_->pass_through.find(chosen_command(root_.get()));
+      if (pass != registry_->pass_through.end() && extra.rfind(pass->second.prefix, 0) == 0) continue;
+      unknown += (unknown.empty() ? "" : " ") + extra;
+    }
+    usage_error(chosen_command(root_.get()),
+                unknown.empty() || dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr
+                    ? std::string(e.what())
+                    : "The following argument was not expected: " + unknown);
     return kExitUsage;
   }
   const CLI::App* chosen = chosen_command(root_.get());

@@ -111,6 +111,16 @@ TEST(Cli, UnknownOptionExits2NamingIt) {
   EXPECT_EQ(tool.ran, 0);
 }
 
+TEST(Cli, AnUnknownOptionIsNamedBeforeAMissingRequiredOne) {
+  Program program("tool", "A test tool.", BuildInfo{});
+  std::string task;
+  program.option("--task", task, "task").required();
+  program.action([] { return 0; });
+  Capture capture;
+  EXPECT_EQ(program.run({"--tsk", "hook_reach_1"}), 2);
+  EXPECT_NE(capture.err.str().find("--tsk"), std::string::npos) << capture.err.str();
+}
+
 TEST(Cli, MalformedAndOutOfRangeValuesExit2NamingTheOption) {
   const std::vector<std::vector<std::string>> bad{
       {"run", "--seed", "abc"},    {"run", "--seed", "-1"},       {"run", "--threads", "0"},
@@ -170,6 +180,18 @@ TEST(Cli, PassThroughKeepsPrefixedArgumentsAndRefusesOthers) {
   Capture capture;
   EXPECT_EQ(program.run({"--benchmark_filter=Transit", "--bogus"}), 2);
   EXPECT_NE(capture.err.str().find("--bogus"), std::string::npos) << capture.err.str();
+}
+
+TEST(Cli, ARepeatedOptionTakesItsLastValue) {
+  Tool tool;
+  EXPECT_EQ(tool.program.run({"run", "--seed", "3", "--task", "a", "--seed", "5"}), 0);
+  EXPECT_EQ(tool.o.seed, 5u);
+  Program program("tool", "A test tool.", BuildInfo{});
+  std::vector<std::string> tasks;
+  program.option("--task", tasks, "tasks");
+  program.action([] { return 0; });
+  EXPECT_EQ(program.run({"--task", "a", "--task", "b"}), 0);
+  EXPECT_EQ(tasks, (std::vector<std::string>{"a", "b"}));
 }
 
 TEST(Cli, DomainDefaultsToTheEnvironment) {
