@@ -30,7 +30,7 @@ stap_add_executable(stap_train
 
 # stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel), `stap_eval report DIR`.
 stap_add_executable(stap_eval
-  SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp
+  SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp src/process_pool.cpp
     src/evaluation_charts.cpp src/progress_bar.cpp
   LIBS stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
     opencv_imgproc

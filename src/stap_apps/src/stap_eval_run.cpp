@@ -1,11 +1,7 @@
 // `stap_eval run`: evaluates planners on tasks, episode by episode, over worker processes; resumable (rows
 // already in DIR/episodes*.csv are skipped); ends with the report (stap_eval_report.cpp).
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
-#include <csignal>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
@@ -15,11 +11,11 @@
 #include <memory>
 #include <set>
 #include <sstream>
-#include <thread>
 #include <tuple>
 
 #include "stap_cli/cli.hpp"
 #include "evaluation.hpp"
+#include "process_pool.hpp"
 #include "progress_bar.hpp"
 #include "stap_eval_commands.hpp"
 #include "stap_eval_report.hpp"
@@ -59,14 +55,8 @@ struct Item {
   int instance;
 };
 
-// Reads the next item index from the shared queue pipe; false at its end. Reads of 4 bytes from a pipe are
-// atomic, so every index goes to exactly one worker, whichever is free first.
-bool next_item(int queue, std::uint32_t& index) {
-  return read(queue, &index, sizeof(index)) == static_cast<ssize_t>(sizeof(index));
-}
-
-// One worker process: runs the items it takes from the queue and appends their rows to its own file.
-int run_worker(const Options& o, const std::vector<Item>& items, int worker, int queue,
+// One worker process: runs the items it takes from the pool's queue and appends their rows to its own file.
+int run_worker(const Options& o, const std::vector<Item>& items, const WorkerContext& worker,
                const std::map<std::string, sim::TaskSpec>& tasks) {
   nn::SkillLibraryOptions library_options;
   planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
@@ -77,19 +67,20 @@ int run_worker(const Options& o, const std::vector<Item>& items, int worker, int
   nn::ThreadPool pool(o.threads);
   EvaluationContext context{library.get(), preset, &pool};
   std::map<std::string, sim::SceneGenerator> generators;
-  const std::string path = (std::filesystem::path(o.out) / ("episodes.w" + std::to_string(worker) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::path(o.out) / ("episodes.w" + std::to_string(worker.worker()) + ".csv")).string();
   const bool fresh = !std::filesystem::exists(path);
   std::ofstream out(path, std::ios::app);
   if (fresh) out << episode_csv_header() << '\n' << std::flush;
   std::uint32_t index = 0;
-  while (next_item(queue, index)) {
+  while (worker.next_item(index)) {
     const Item& item = items.at(index);
     auto g = generators.find(item.task);
     if (g == generators.end()) g = generators.emplace(item.task, sim::SceneGenerator(tasks.at(item.task))).first;
     try {
       out << to_csv_row(run_episode(g->second, item.method, item.instance, context)) << '\n' << std::flush;
     } catch (const sim::SceneGenerationError& e) {
-      std::cerr << "worker " << worker << ": " << item.task << " instance " << item.instance << ": " << e.what() << "\n";
+      std::cerr << "worker " << worker.worker() << ": " << item.task << " instance " << item.instance << ": " << e.what() << "\n";
     }
   }
   return 0;
@@ -141,55 +132,18 @@ int eval_run(Options o, const std::string& command_line) {
             << o.workers << " workers, preset " << preset.name << "\n"
             << std::flush;
   const long before = count_rows(o.out);
-  int queue[2];
-  if (pipe(queue) != 0) throw std::runtime_error("pipe failed");
-  std::vector<pid_t> children;
-  for (int w = 0; w < o.workers && total > 0; ++w) {
-    const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error("fork failed");
-    if (pid == 0) {
-      close(queue[1]);
-      int status = 1;
-      try {
-        status = run_worker(o, items, w, queue[0], tasks);
-      } catch (const std::exception& e) {
-        std::cerr << "worker " << w << ": " << e.what() << "\n";
-      }
-      std::fflush(nullptr);
-      _exit(status);
-    }
-    children.push_back(pid);
-  }
-  close(queue[0]);
-  std::signal(SIGPIPE, SIG_IGN);  // workers that all died must not kill the feeder: it sees EPIPE and stops
-  // The queue: every item index once, then end-of-file (a thread, since a full pipe blocks until workers read).
-  std::thread feeder([&] {
-    for (std::uint32_t i = 0; i < items.size(); ++i) {
-      if (write(queue[1], &i, sizeof(i)) != static_cast<ssize_t>(sizeof(i))) break;
-    }
-    close(queue[1]);
-  });
   ProgressBar bar;
   const auto started = std::chrono::steady_clock::now();
-  int failures = 0;
-  while (!children.empty()) {
-    for (auto it = children.begin(); it != children.end();) {
-      int status = 0;
-      if (waitpid(*it, &status, WNOHANG) == *it) {
-        failures += (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? 0 : 1;
-        it = children.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    if (!o.quiet) {
-      const long finished = count_rows(o.out) - before;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", children.empty());
-    }
-    if (!children.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  }
-  feeder.join();
+  ProcessPoolCallbacks callbacks;
+  callbacks.work = [&](const WorkerContext& worker) { return run_worker(o, items, worker, tasks); };
+  callbacks.tick_seconds = 0.5;
+  callbacks.on_tick = [&](bool final) {
+    if (o.quiet) return;
+    const long finished = count_rows(o.out) - before;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", final);
+  };
+  const int failures = total > 0 ? run_process_pool(o.workers, static_cast<std::uint32_t>(total), callbacks) : 0;
   if (!o.quiet) bar.finish();
   write_evaluation_report(o.out, o.command);
   if (failures > 0) {
