@@ -19,7 +19,7 @@ PACKAGES=(
   # DDS: Fast DDS 2.9, its IDL compiler (Java) and tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # libraries
-  libeigen3-dev libyaml-cpp-dev libode-dev libopencv-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev libode-dev libopencv-dev libapriltag-dev nlohmann-json3-dev libcli11-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
