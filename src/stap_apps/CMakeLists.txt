@@ -37,9 +37,10 @@ stap_add_executable(stap_eval
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
 # stap_data: `stap_data generate PRIMITIVE` (labelled-execution shards over worker processes, resumable),
-# `stap_data summary PRIMITIVE` (per call type: executions, success rate, failure reasons).
+# `stap_data summary PRIMITIVE` (per call type: executions, success rate, failure reasons), `stap_data evaluate
+# PRIMITIVE` (libraries on held-out episodes: success overall and on the feasible subset, critic calibration).
 stap_add_executable(stap_data
-  SOURCES src/stap_data_main.cpp src/stap_data_generate.cpp src/process_pool.cpp src/progress_bar.cpp
+  SOURCES src/stap_data_main.cpp src/stap_data_generate.cpp src/stap_data_evaluate.cpp src/process_pool.cpp src/progress_bar.cpp
   LIBS stap_data::stap_data stap_nn::stap_nn stap_cli::stap_cli)
 
 # The planning time of the first full plan with the shipped library (launch_scripts/bench.sh planning).

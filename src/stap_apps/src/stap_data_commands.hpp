@@ -1,6 +1,7 @@
 #pragma once
 
-// The subcommands of `stap_data` (stap_data_main.cpp): generate and summarise labelled-execution datasets.
+// The subcommands of `stap_data` (stap_data_main.cpp): generate and summarise labelled-execution datasets, and
+// measure skills on held-out episodes.
 
 #include <cstdint>
 #include <string>
@@ -29,9 +30,25 @@ struct DataSummaryOptions {
   bool verify = false;
 };
 
+struct DataEvaluateOptions {
+  std::string primitive;
+  std::vector<std::string> libraries;  ///< NAME=DIR
+  std::string distribution = "dataset";
+  int episodes = 1000;
+  int search_actions = 100;
+  double planner_noise = 0.3;
+  std::uint64_t seed = 20261216;
+  int workers = 2;
+  std::string out = "out/skill_evaluation";
+  bool quiet = false;
+};
+
 /// `stap_data generate PRIMITIVE`: the shards not yet complete, over worker processes, then the summary.
 int data_generate(const DataGenerateOptions& options);
 /// `stap_data summary PRIMITIVE`: per call type counts, success rates and failure reasons of the shards.
 int data_summary(const DataSummaryOptions& options);
+/// `stap_data evaluate PRIMITIVE`: libraries on the same held-out episodes, success overall and on the feasible
+/// subset, and their critics' calibration (stap_data_evaluate.cpp).
+int data_evaluate(const DataEvaluateOptions& options);
 
 }  // namespace stap::apps

@@ -2,6 +2,7 @@
 //
 //   stap_data generate PRIMITIVE [--out DIR] [--shards A:B] [--shard-size N] [--workers N] ...
 //   stap_data summary PRIMITIVE [--data DIR] [--verify]
+//   stap_data evaluate PRIMITIVE --library NAME=DIR... [--distribution dataset|training] [--episodes N] ...
 
 #include "stap_cli/this_build.hpp"
 #include "stap_data_commands.hpp"
@@ -36,5 +37,25 @@ int main(int argc, char** argv) {
   summary.option("--data", s.data, "data directory (holds PRIMITIVE/shard_*)");
   summary.flag("--verify", s.verify, "read every shard in full (checksums, labels) and name any bad file");
   summary.action([&] { return stap::apps::data_summary(s); });
+
+  stap::apps::DataEvaluateOptions e;
+  stap::cli::Command& evaluate = program.subcommand(
+      "evaluate", "skill libraries on the same held-out episodes: success overall and on the feasible subset, "
+                  "critic calibration (resumable)");
+  evaluate.option("primitive", e.primitive, "pick, place, pull or push").required().choices(primitives);
+  evaluate.option("--library", e.libraries, "NAME=DIR: a skill library to measure (repeatable)").required();
+  evaluate.option("--distribution", e.distribution,
+                  "dataset: the dataset pipeline's symbolic states; training: config/tasks/train_PRIMITIVE.yaml")
+      .choices({"dataset", "training"});
+  evaluate.option("--episodes", e.episodes, "held-out episodes").range(1, 1e7);
+  evaluate.option("--search-actions", e.search_actions,
+                  "actions searched per episode where no library's action succeeds (feasibility)").range(0, 1e5);
+  evaluate.option("--planner-noise", e.planner_noise, "sigma of the planner-like actions (normalised units)")
+      .range(0, 2);
+  evaluate.seed(e.seed, "seed of the held-out episodes");
+  evaluate.option("--workers", e.workers, "worker processes").range(1, 64);
+  evaluate.out(e.out, "writes PRIMITIVE_DISTRIBUTION.episodes.csv and .json here");
+  evaluate.quiet(e.quiet);
+  evaluate.action([&] { return stap::apps::data_evaluate(e); });
   return program.run(argc, argv);
 }

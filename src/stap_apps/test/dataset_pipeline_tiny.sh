@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The dataset pipeline on a tiny configuration: stap_data generates two small shards of Pick over two worker
 # processes, a second run resumes (nothing to do), the summary names a corrupt shard and a missing directory,
-# then the critic, the actor and the dynamics model train on the shards for a few steps and install a model.
+# then the critic, the actor and the dynamics model train on the shards for a few steps and install a model,
+# which `stap_data evaluate` measures on held-out episodes (and resumes).
 #   dataset_pipeline_tiny.sh STAP_DATA STAP_TRAIN OUTDIR
 set -euo pipefail
 stap_data=$1
@@ -42,4 +43,18 @@ grep -q "shard_00001" "$out/corrupt.txt" || fail "the corrupt shard is not named
 "$stap_train" dynamics pick --data "$out/data" --steps 40 --out "$out/run/dynamics" --models "$out/models" \
   > "$out/dynamics.txt" 2> "$out/dynamics.err" || fail "dynamics"
 for f in pick/sac.safetensors pick/sac.json; do [ -s "$out/models/$f" ] || fail "missing model $f"; done
+
+# The trained skill on held-out episodes of the dataset distribution; a second run resumes with nothing to do
+# and reports the same figures; a library that does not exist is named.
+"$stap_data" evaluate pick --library tiny="$out/models" --episodes 4 --search-actions 3 --workers 2 \
+  --out "$out/eval" --quiet > "$out/eval.txt" 2> "$out/eval.err" || fail "evaluate"
+grep -q "pick, dataset distribution: 4 held-out episodes" "$out/eval.txt" || fail "evaluate summary"
+[ "$(wc -l < "$out/eval/pick_dataset.episodes.csv")" -eq 5 ] || fail "evaluate did not write 4 episode rows"
+cp "$out/eval/pick_dataset.episodes.csv" "$out/eval/first.csv"
+"$stap_data" evaluate pick --library tiny="$out/models" --episodes 4 --search-actions 3 --out "$out/eval" \
+  > "$out/eval2.txt" 2>&1 || fail "evaluate resume"
+grep -q "0 of 4 episodes to run" "$out/eval2.txt" || fail "evaluate resume ran episodes again"
+cmp "$out/eval/first.csv" "$out/eval/pick_dataset.episodes.csv" || fail "evaluate resume changed the rows"
+if "$stap_data" evaluate pick --library x="$out/none" --episodes 1 > "$out/eval3.txt" 2>&1; then fail "no library passed"; fi
+grep -q "none" "$out/eval3.txt" || fail "the missing library is not named"
 echo "dataset pipeline tiny: ok"

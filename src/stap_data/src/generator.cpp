@@ -17,22 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Streams of one execution, derived from its seed.
+// Streams of one execution, derived from its seed (with those of dataset_scenes.cpp).
 constexpr std::uint64_t kExecutionStream = 0x45584543ull;  // "EXEC"
-constexpr std::uint64_t kCallStream = 0x43414c4cull;       // "CALL"
 constexpr std::uint64_t kActionStream = 0x41435431ull;     // "ACT1"
-constexpr std::uint64_t kRetryStream = 0x52455452ull;      // "RETR"
-
-// A uniform double in [0, 1) from 53 bits: unlike std::uniform_real_distribution, the same in every library.
-double unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
-
-sim::SimulationConfig simulation_for(const std::string& preset) {
-  return preset == "paper_era" ? sim::SimulationConfig::paper_era() : sim::SimulationConfig{};
-}
-
-NormalizationTable normalization_for(const std::string& preset) {
-  return preset == "paper_era" ? NormalizationTable::paper_era() : NormalizationTable::head();
-}
 
 }  // namespace
 
@@ -60,26 +47,12 @@ std::vector<std::string> failure_reason_names() {
 ShardGenerator::ShardGenerator(DatasetGeneratorConfig config) : config_(std::move(config)) {
   config_.validate();
   skill_ = *sim::parse_skill(config_.primitive);
-  config_.scene.box_sizes = simulation_for(config_.simulator_preset).box_sizes;
-  table_ = make_call_table(skill_);
-  double total = 0.0;
-  for (double w : table_.weights) cumulative_.push_back(total += w);
+  // The manifests record the box sizes the scenes use: the preset's.
+  config_.scene.box_sizes = simulation_for_preset(config_.simulator_preset).box_sizes;
+  scenes_ = std::make_unique<DatasetScenes>(skill_, config_.scene, config_.simulator_preset, config_.scene_retries);
 }
 
 ShardGenerator::~ShardGenerator() = default;
-
-sim::SceneGenerator& ShardGenerator::generator_for(std::uint32_t call) {
-  // One generator per symbolic state: the calls of a state share its scenes' predicates.
-  const std::uint32_t state = table_.calls[call].state;
-  auto it = generators_.find(state);
-  if (it == generators_.end()) {
-    it = generators_
-             .emplace(state, std::make_unique<sim::SceneGenerator>(make_task(table_, call), config_.scene,
-                                                                  simulation_for(config_.simulator_preset)))
-             .first;
-  }
-  return *it->second;
-}
 
 nn::DatasetShardInfo ShardGenerator::shard_info(std::uint32_t index) const {
   nn::DatasetShardInfo info;
@@ -88,10 +61,11 @@ nn::DatasetShardInfo ShardGenerator::shard_info(std::uint32_t index) const {
   info.seed = config_.seed;
   info.environment.skill = config_.primitive;
   info.environment.state_layout = kStateLayoutId;
-  info.environment.normalization = normalization_for(config_.simulator_preset);
+  info.environment.normalization = normalization_for_preset(config_.simulator_preset);
   info.environment.simulator_preset = config_.simulator_preset;
-  for (const SymbolicState& s : table_.states) info.symbolic_states.push_back(s.to_string());
-  for (const DatasetCall& c : table_.calls) {
+  const CallTable& table = scenes_->call_table();
+  for (const SymbolicState& s : table.states) info.symbolic_states.push_back(s.to_string());
+  for (const DatasetCall& c : table.calls) {
     info.calls.push_back(c.action.to_string());
     info.call_symbolic_state.push_back(c.state);
   }
@@ -108,7 +82,8 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
   ShardProgress& p = shard.progress;
   const long max_failures = static_cast<long>(std::floor(config_.max_failure_fraction * config_.shard_size));
   const long budget = static_cast<long>(config_.max_executions_per_sample) * config_.shard_size;
-  const NormalizationTable normalization = normalization_for(config_.simulator_preset);
+  const NormalizationTable normalization = normalization_for_preset(config_.simulator_preset);
+  const CallTable& table = scenes_->call_table();
   long failures_kept = 0;
   shard.samples.reserve(static_cast<std::size_t>(config_.shard_size));
 
@@ -122,44 +97,29 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     }
     ++p.executions;
     const std::uint64_t seed = nn::derive_seed(config_.seed, kExecutionStream + index, j);
-    const double u = unit(nn::derive_seed(seed, kCallStream, 0));
-    const auto call = static_cast<std::uint32_t>(
-        std::min<std::size_t>(std::upper_bound(cumulative_.begin(), cumulative_.end(), u * cumulative_.back()) -
-                                  cumulative_.begin(),
-                              table_.calls.size() - 1));
+    const std::uint32_t call = scenes_->draw_call(seed);
     CallStatistics& stats = shard.calls[call];
     ++stats.executions;
-
     const auto scene_start = Clock::now();
-    sim::SceneGenerator& generator = generator_for(call);
-    std::optional<sim::GeneratedScene> scene;
-    std::uint64_t scene_seed = seed;
-    for (int retry = 0; retry <= config_.scene_retries && !scene; ++retry) {
-      scene_seed = retry == 0 ? seed : nn::derive_seed(seed, kRetryStream, static_cast<std::uint64_t>(retry));
-      try {
-        scene = generator.generate(scene_seed);
-      } catch (const sim::SceneGenerationError&) {
-      }
-    }
+    std::optional<DatasetScene> drawn = scenes_->scene(call, seed);
     const auto execute_start = Clock::now();
     p.scene_seconds += std::chrono::duration<double>(execute_start - scene_start).count();
-    if (!scene) {
+    if (!drawn) {
       ++p.scene_failures;
       ++stats.scene_failures;
       continue;
     }
-
-    const sim::SkeletonAction& action = table_.calls[call].action;
-    const WorldSnapshot& state = scene->snapshot;
+    const sim::SkeletonAction& action = table.calls[call].action;
+    const WorldSnapshot& state = drawn->scene.snapshot;
     std::mt19937_64 action_rng(nn::derive_seed(seed, kActionStream, 0));
     DatasetActionOptions sampler;
     sampler.heuristic_probability = config_.heuristic_probability;
     sampler.noise_stddev = config_.heuristic_noise;
     const sim::Action a = dataset_action(skill_, state, action.args, action_rng, sampler);
 
-    sim::Simulator& simulator = generator.simulator();
+    sim::Simulator& simulator = scenes_->simulator(call);
     simulator.restore(state);
-    simulator.set_seed(scene_seed);
+    simulator.set_seed(drawn->scene_seed);
     const sim::PrimitiveResult result = simulator.execute(sim::PrimitiveCall{config_.primitive, action.args, a});
     p.execute_seconds += std::chrono::duration<double>(Clock::now() - execute_start).count();
     const bool success = result.success();
@@ -184,7 +144,7 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     sample.transition.num_object_rows = static_cast<int>(state.objects.size());
     sample.transition.num_argument_rows = static_cast<int>(argument_rows.size());
     sample.call = call;
-    sample.scene_seed = scene_seed;
+    sample.scene_seed = drawn->scene_seed;
     sample.failure = static_cast<std::uint8_t>(result.failure);
     shard.samples.push_back(std::move(sample));
     ++p.kept;

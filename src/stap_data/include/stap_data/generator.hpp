@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "stap_core/config.hpp"
+#include "stap_data/dataset_scenes.hpp"
 #include "stap_data/symbolic_state.hpp"
 #include "stap_nn/dataset_shard.hpp"
 #include "stap_sim/scene_generator.hpp"
@@ -114,7 +115,7 @@ class ShardGenerator {
   ~ShardGenerator();
 
   const DatasetGeneratorConfig& config() const { return config_; }
-  const CallTable& call_table() const { return table_; }
+  const CallTable& call_table() const { return scenes_->call_table(); }
 
   /// Generates shard `index`. `progress` (optional) is called every `progress_every` executions and at the
   /// end. @throws ShardBudgetError (see the class).
@@ -125,13 +126,9 @@ class ShardGenerator {
   nn::DatasetShardInfo shard_info(std::uint32_t index) const;
 
  private:
-  sim::SceneGenerator& generator_for(std::uint32_t call);
-
   DatasetGeneratorConfig config_;
   sim::Skill skill_ = sim::Skill::kPick;
-  CallTable table_;
-  std::vector<double> cumulative_;
-  std::map<std::uint32_t, std::unique_ptr<sim::SceneGenerator>> generators_;  // by call index
+  std::unique_ptr<DatasetScenes> scenes_;
 };
 
 /// The names of the failure reasons in enum order, "none" first (a shard's failure_reasons).
