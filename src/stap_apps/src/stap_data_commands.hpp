@@ -43,6 +43,11 @@ struct DataEvaluateOptions {
   bool quiet = false;
 };
 
+struct DataEvaluationReportOptions {
+  std::string directory;
+  std::string command;  ///< the command the table names as its source
+};
+
 /// `stap_data generate PRIMITIVE`: the shards not yet complete, over worker processes, then the summary.
 int data_generate(const DataGenerateOptions& options);
 /// `stap_data summary PRIMITIVE`: per call type counts, success rates and failure reasons of the shards.
@@ -50,5 +55,7 @@ int data_summary(const DataSummaryOptions& options);
 /// `stap_data evaluate PRIMITIVE`: libraries on the same held-out episodes, success overall and on the feasible
 /// subset, and their critics' calibration (stap_data_evaluate.cpp).
 int data_evaluate(const DataEvaluateOptions& options);
+/// `stap_data evaluation-report DIR`: DIR/skills.md, a table of every `stap_data evaluate` result in DIR.
+int data_evaluation_report(const DataEvaluationReportOptions& options);
 
 }  // namespace stap::apps

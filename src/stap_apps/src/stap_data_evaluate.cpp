@@ -265,4 +265,38 @@ int data_evaluate(const DataEvaluateOptions& o) {
   return 0;
 }
 
+int data_evaluation_report(const DataEvaluationReportOptions& o) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(o.directory)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw NotFoundError("no stap_data evaluate results (*.json) in " + o.directory);
+  auto cell = [](const nn::Json& v) { return v.is_null() ? std::string("—") : percent(nn::json_double(v)); };
+  std::string md = "# Skills on held-out episodes\n\n`" + o.command +
+                   "` from the `stap_data evaluate` results in this directory. Success: the deterministic policy; "
+                   "feasible: episodes where some action succeeds (the libraries' actions, else up to the searched "
+                   "actions); AUROC / ECE: clamp(min-head Q) at planner-like actions (policy mean + N(0, sigma^2)).\n\n"
+                   "| primitive | distribution | episodes | feasible | library | success | success (feasible) | "
+                   "AUROC | ECE |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const fs::path& f : files) {
+    const nn::Json j = nn::Json::parse(nn::read_file(f.string()));
+    if (!j.contains("summary") || !j.contains("primitive")) continue;  // not an evaluate result
+    const nn::Json& s = j.at("summary");
+    const std::string distribution = f.stem().string().substr(f.stem().string().find('_') + 1);
+    for (const nn::Json& l : s.at("skills")) {
+      md += "| " + j.at("primitive").get<std::string>() + " | " + distribution + " | " +
+            std::to_string(nn::json_int(s.at("episodes"))) + " | " + percent(nn::json_double(s.at("feasible_fraction"))) +
+            " | " + l.at("name").get<std::string>() + " | " + percent(nn::json_double(l.at("success_rate"))) + " | " +
+            cell(l.at("feasible_success_rate")) + " | " + cell(l.at("planner_like_min_q").at("auroc")) + " | " +
+            cell(l.at("planner_like_min_q").at("ece")) + " |\n";
+    }
+  }
+  const std::string path = (fs::path(o.directory) / "skills.md").string();
+  nn::write_file_atomically(path, md);
+  std::printf("%s", md.c_str());
+  std::fprintf(stderr, "wrote %s\n", path.c_str());
+  return 0;
+}
+
 }  // namespace stap::apps

@@ -3,6 +3,7 @@
 //   stap_data generate PRIMITIVE [--out DIR] [--shards A:B] [--shard-size N] [--workers N] ...
 //   stap_data summary PRIMITIVE [--data DIR] [--verify]
 //   stap_data evaluate PRIMITIVE --library NAME=DIR... [--distribution dataset|training] [--episodes N] ...
+//   stap_data evaluation-report DIR
 
 #include "stap_cli/this_build.hpp"
 #include "stap_data_commands.hpp"
@@ -57,5 +58,15 @@ int main(int argc, char** argv) {
   evaluate.out(e.out, "writes PRIMITIVE_DISTRIBUTION.episodes.csv and .json here");
   evaluate.quiet(e.quiet);
   evaluate.action([&] { return stap::apps::data_evaluate(e); });
+
+  stap::apps::DataEvaluationReportOptions r;
+  stap::cli::Command& report =
+      program.subcommand("evaluation-report", "DIR/skills.md: a table of the stap_data evaluate results in DIR");
+  report.option("DIR", r.directory, "a directory of stap_data evaluate results").required().existing_directory();
+  report.option("--command", r.command, "the command the table names as its source").value_name("TEXT");
+  report.action([&] {
+    if (r.command.empty()) r.command = "stap_data evaluation-report " + r.directory;
+    return stap::apps::data_evaluation_report(r);
+  });
   return program.run(argc, argv);
 }

@@ -55,6 +55,8 @@ cp "$out/eval/pick_dataset.episodes.csv" "$out/eval/first.csv"
   > "$out/eval2.txt" 2>&1 || fail "evaluate resume"
 grep -q "0 of 4 episodes to run" "$out/eval2.txt" || fail "evaluate resume ran episodes again"
 cmp "$out/eval/first.csv" "$out/eval/pick_dataset.episodes.csv" || fail "evaluate resume changed the rows"
+"$stap_data" evaluation-report "$out/eval" > "$out/report.txt" 2>&1 || fail "evaluation-report"
+grep -q "| pick | dataset | 4 |" "$out/eval/skills.md" || fail "evaluation-report has no pick row"
 if "$stap_data" evaluate pick --library x="$out/none" --episodes 1 > "$out/eval3.txt" 2>&1; then fail "no library passed"; fi
 grep -q "none" "$out/eval3.txt" || fail "the missing library is not named"
 echo "dataset pipeline tiny: ok"
