@@ -4,8 +4,9 @@
 #
 #   launch_scripts/skill_evaluation.sh [PRIMITIVE...]
 #
-# Settings (environment): STAP_SKILL_EVAL_DIR (default models/evaluation/skills: the table and the per-run JSON
-# and episode rows the README quotes), STAP_SKILL_EVAL_EPISODES (1000), STAP_SKILL_EVAL_SEARCH (100 searched
+# Settings (environment): STAP_SKILL_EVAL_DIR (default out/skill_evaluation: episode rows and results), then
+# the table and the per-run JSON summaries are copied to models/evaluation/skills/ (STAP_SKILL_EVAL_PUBLISH=0
+# keeps them in the run directory only), STAP_SKILL_EVAL_EPISODES (1000), STAP_SKILL_EVAL_SEARCH (100 searched
 # actions), STAP_SKILL_EVAL_WORKERS (2), STAP_SAC_MODELS (models), STAP_DATASET_MODELS (models/dataset).
 # Resumable: re-running continues every (primitive, distribution) from its episode rows.
 set -euo pipefail
@@ -14,7 +15,7 @@ stap_source_workspace
 
 primitives=("$@")
 [ ${#primitives[@]} -eq 0 ] && primitives=(pick place pull push)
-out=${STAP_SKILL_EVAL_DIR:-$STAP_ROOT/models/evaluation/skills}
+out=${STAP_SKILL_EVAL_DIR:-$STAP_ROOT/out/skill_evaluation}
 episodes=${STAP_SKILL_EVAL_EPISODES:-1000}
 search=${STAP_SKILL_EVAL_SEARCH:-100}
 workers=${STAP_SKILL_EVAL_WORKERS:-2}
@@ -30,4 +31,8 @@ for p in "${primitives[@]}"; do
   done
 done
 stap_data evaluation-report "$out" --command "launch_scripts/skill_evaluation.sh"
+if [ "${STAP_SKILL_EVAL_PUBLISH:-1}" = 1 ]; then
+  mkdir -p "$STAP_ROOT/models/evaluation/skills"
+  cp "$out"/*.json "$out"/skills.md "$STAP_ROOT/models/evaluation/skills/"
+fi
 log "done in $(( ($(date +%s) - start) / 60 )) min: $out/skills.md"
