@@ -28,10 +28,12 @@ stap_add_executable(stap_train
   LIBS stap_cli::stap_cli stap_nn::stap_nn stap_sim::stap_sim stap_core::stap_core opencv_imgproc opencv_imgcodecs
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
-# stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel), `stap_eval report DIR`.
+# stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel shards), `stap_eval shard|merge` (batch
+# engines), `stap_eval report DIR`.
 stap_add_executable(stap_eval
   SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp src/process_pool.cpp
-    src/evaluation_charts.cpp src/progress_bar.cpp
+    src/evaluation_charts.cpp src/progress_bar.cpp src/stap_eval_options.cpp src/stap_eval_shards.cpp
+    src/stap_eval_shard_runner.cpp src/stap_eval_shard.cpp src/stap_eval_merge.cpp
   LIBS stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
     opencv_imgproc
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
@@ -73,6 +75,11 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_smoke.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_out
       ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
   set_tests_properties(stap_eval_smoke PROPERTIES TIMEOUT 300)
+  # Evaluation shards: 2 shards + merge equal stap_eval run; idempotent, concurrent-safe; bad shards named.
+  add_test(NAME stap_eval_shards
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_shards.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_shards_out
+      ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
+  set_tests_properties(stap_eval_shards PROPERTIES TIMEOUT 180)
   # The dataset pipeline on a tiny configuration: generate, determinism, resume, bad input named, train, install.
   add_test(NAME stap_data_pipeline_tiny
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/dataset_pipeline_tiny.sh $<TARGET_FILE:stap_data> $<TARGET_FILE:stap_train>

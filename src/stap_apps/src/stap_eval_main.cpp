@@ -7,6 +7,8 @@ int main(int argc, char** argv) {
   stap::cli::Program program("stap_eval", "The planning evaluation: planners on tasks, and its report.",
                              STAP_THIS_BUILD);
   stap::apps::add_eval_run_command(program);
+  stap::apps::add_eval_shard_command(program);
+  stap::apps::add_eval_merge_command(program);
   stap::apps::add_eval_report_command(program);
   return program.run(argc, argv);
 }

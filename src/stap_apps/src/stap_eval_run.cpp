@@ -1,151 +1,177 @@
-// `stap_eval run`: evaluates planners on tasks, episode by episode, over worker processes; resumable (rows
-// already in DIR/episodes*.csv are skipped); ends with the report (stap_eval_report.cpp).
+// `stap_eval run`: a local pool over evaluation shards (stap_eval_shards.hpp). The episodes not yet in a complete
+// shard of DIR/shards/ are cut into shards of one (task, method) and up to --shard-size instances, run over worker
+// processes, and merged into DIR (`stap_eval merge`): the same rows, summary and charts as shards run elsewhere.
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
-#include <cstdlib>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <set>
-#include <sstream>
-#include <tuple>
 
-#include "stap_cli/cli.hpp"
-#include "evaluation.hpp"
 #include "process_pool.hpp"
 #include "progress_bar.hpp"
+#include "stap_cli/cli.hpp"
 #include "stap_eval_commands.hpp"
-#include "stap_eval_report.hpp"
+#include "stap_eval_options.hpp"
+#include "stap_eval_shard_runner.hpp"
+#include "stap_planning/planner_presets.hpp"
 
 namespace stap::apps {
 namespace {
 
-constexpr const char* kAbout = R"(Runs every (instance, task, method) episode not yet in DIR: generates the task's scene for the instance,
-plans with the method (closed loop; the oracle open loop), executes in the simulator, appends one row to
-DIR/episodes.w<worker>.csv. Interrupt and re-run the same command to resume. Ends with `stap_eval report DIR`.)";
+namespace fs = std::filesystem;
 
-const std::vector<std::string> kEvaluationTasks{
-    "hook_reach_1",          "hook_reach_2",          "hook_reach_3",          "constrained_packing_1",
-    "constrained_packing_2", "constrained_packing_3", "rearrangement_push_1", "rearrangement_push_2",
-    "rearrangement_push_3"};
+constexpr const char* kAbout = R"(Runs every (instance, task, method) episode not yet in a complete shard of DIR/shards/: generates the
+task's scene for the instance, plans with the method (closed loop; the oracle open loop), executes in the
+simulator. Each shard (one task and method, up to --shard-size instances) is written atomically when it is
+done; interrupt and re-run the same command to resume. Ends by merging every shard of DIR/shards/ into
+DIR/episodes.csv and the report, as `stap_eval merge` does.)";
 
 struct Options {
   std::string out;
-  std::vector<std::string> tasks = kEvaluationTasks;
-  std::vector<std::string> methods{"policy_cem"};
-  int instances = 100;
-  int first_instance = 0;
-  std::string preset = "cpu";
-  std::string models = "models";
+  EvalWorkOptions work;
   int workers = 2;
-  int threads = 1;
-  std::string tasks_dir;
-  std::string command;
-  bool quiet = false;
+  int shard_size = 10;
 };
 
-using Key = std::tuple<std::string, std::string, int>;
-
-struct Item {
-  std::string task;
-  std::string method;
-  int instance;
+struct PlannedShard {
+  std::string directory;
+  ShardWork work;
 };
 
-// One worker process: runs the items it takes from the pool's queue and appends their rows to its own file.
-int run_worker(const Options& o, const std::vector<Item>& items, const WorkerContext& worker,
-               const std::map<std::string, sim::TaskSpec>& tasks) {
-  nn::SkillLibraryOptions library_options;
-  planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
-  for (const std::string& m : o.methods) {
-    if (planning::method_needs_uncertainty(m, preset)) library_options.uncertainty = nn::LibraryUncertainty::kEnsemble;
-  }
-  const std::unique_ptr<nn::SkillLibrary> library = nn::SkillLibrary::load(o.models, library_options);
-  nn::ThreadPool pool(o.threads);
-  EvaluationContext context{library.get(), preset, &pool};
-  std::map<std::string, sim::SceneGenerator> generators;
-  const std::string path =
-      (std::filesystem::path(o.out) / ("episodes.w" + std::to_string(worker.worker()) + ".csv")).string();
-  const bool fresh = !std::filesystem::exists(path);
-  std::ofstream out(path, std::ios::app);
-  if (fresh) out << episode_csv_header() << '\n' << std::flush;
-  std::uint32_t index = 0;
-  while (worker.next_item(index)) {
-    const Item& item = items.at(index);
-    auto g = generators.find(item.task);
-    if (g == generators.end()) g = generators.emplace(item.task, sim::SceneGenerator(tasks.at(item.task))).first;
-    try {
-      out << to_csv_row(run_episode(g->second, item.method, item.instance, context)) << '\n' << std::flush;
-    } catch (const sim::SceneGenerationError& e) {
-      std::cerr << "worker " << worker.worker() << ": " << item.task << " instance " << item.instance << ": " << e.what() << "\n";
+std::vector<std::string> shard_directories(const fs::path& shards) {
+  std::vector<std::string> out;
+  if (!fs::is_directory(shards)) return out;
+  for (const auto& entry : fs::directory_iterator(shards)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && name.front() != '.' && name.find(".corrupt.") == std::string::npos) {
+      out.push_back(entry.path().string());
     }
   }
-  return 0;
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
-long count_rows(const std::string& directory) {
-  long rows = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+// Staging directories of this host's runs that died (a run of another host may still be writing its own).
+void remove_dead_staging(const fs::path& shards) {
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  const std::string marker = std::string(".tmp.") + host + ".";
+  for (const auto& entry : fs::directory_iterator(shards)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("episodes", 0) != 0 || entry.path().extension() != ".csv") continue;
-    std::ifstream in(entry.path());
-    std::string line;
-    while (std::getline(in, line)) rows += (!line.empty() && line.rfind("task,", 0) != 0) ? 1 : 0;
+    const std::size_t at = name.rfind(marker);
+    if (name.front() != '.' || at == std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::atol(name.c_str() + at + marker.size()));
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(entry.path());
   }
-  return rows;
 }
 
-int eval_run(Options o, const std::string& command_line) {
-  if (o.tasks == std::vector<std::string>{"all"}) o.tasks = kEvaluationTasks;
-  if (o.command.empty()) o.command = command_line;
-  std::filesystem::create_directories(o.out);
-  // Everything that can be refused is checked here, before any worker starts.
-  // Keyed by the task's own name (a task may be given as a path), which is what the rows record.
-  std::map<std::string, sim::TaskSpec> tasks;
-  std::vector<std::string> task_names;
-  for (const std::string& t : o.tasks) {
-    sim::TaskSpec spec = sim::load_task(t, o.tasks_dir);
-    task_names.push_back(spec.name);
-    tasks.emplace(spec.name, std::move(spec));
+// The episodes already done: every complete shard's work. A shard that does not read is moved aside (hidden,
+// so the merge does not see it) and its episodes are run again.
+std::set<EpisodeKey> done_episodes(const fs::path& shards, const std::string& preset) {
+  std::set<EpisodeKey> done;
+  for (const std::string& d : shard_directories(shards)) {
+    try {
+      const Shard s = read_shard(d);
+      if (s.work.preset != preset) {
+        throw cli::UsageError(d + " is a shard of preset " + s.work.preset + ", not " + preset +
+                              ": give the same --preset or another --out");
+      }
+      const std::set<EpisodeKey> keys = work_keys(s.work);
+      done.insert(keys.begin(), keys.end());
+    } catch (const ShardError& e) {
+      const fs::path aside = fs::path(d).parent_path() / ("." + fs::path(d).filename().string() + ".corrupt." +
+                                                          std::to_string(::getpid()));
+      std::cerr << e.what() << ": moved aside to " << aside.string() << ", its episodes run again\n";
+      fs::rename(d, aside);
+    }
   }
-  const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
-  nn::SkillLibrary::load(o.models);
-  {
-    std::ofstream(std::filesystem::path(o.out) / "command.txt") << o.command << '\n';
-  }
+  return done;
+}
 
-  std::set<Key> done;
-  for (const EpisodeRecord& r : read_evaluation_directory(o.out)) done.insert({r.task, r.method, r.instance});
-  std::vector<Item> items;  // instance-major: an interrupted run has every (task, method) equally far along
-  for (int i = o.first_instance; i < o.first_instance + o.instances; ++i) {
-    for (const std::string& t : task_names) {
-      for (const std::string& m : o.methods) {
-        if (!done.count({t, m, i})) items.push_back({t, m, i});
+// Block by block of --shard-size instances, every (task, method): an interrupted run has every pair equally far
+// along. Within a block the instances not yet done make one shard per contiguous run.
+std::vector<PlannedShard> plan_shards(const Options& o, const std::vector<std::string>& tasks,
+                                      const std::vector<std::string>& methods, const std::string& preset,
+                                      const std::set<EpisodeKey>& done, const fs::path& shards) {
+  std::vector<PlannedShard> planned;
+  const int end = o.work.first_instance + o.work.instances;
+  for (int block = o.work.first_instance; block < end; block += o.shard_size) {
+    const int block_end = std::min(end, block + o.shard_size);
+    for (const std::string& t : tasks) {
+      for (const std::string& m : methods) {
+        for (int i = block; i < block_end; ++i) {
+          if (done.count({t, m, i})) continue;
+          int j = i;
+          while (j + 1 < block_end && !done.count({t, m, j + 1})) ++j;
+          const std::string name = t + "." + m + "." + std::to_string(i) + "-" + std::to_string(j);
+          planned.push_back({(shards / name).string(), ShardWork{{t}, {m}, i, j - i + 1, preset}});
+          i = j;
+        }
       }
     }
   }
-  const long total = static_cast<long>(items.size());
+  return planned;
+}
+
+int eval_run(Options o, const std::string& command_line) {
+  EvalWorkOptions& w = o.work;
+  if (w.command.empty()) w.command = command_line;
+  // Everything that can be refused is checked here, before any worker starts.
+  const EvaluationTasks tasks = load_evaluation_tasks(expand_tasks(w.tasks), w.tasks_dir);
+  const std::vector<std::string> methods = without_repeats(w.methods);
+  const planning::PlannerPreset preset = planning::load_planner_preset(w.preset);
+  nn::SkillLibrary::load(w.models);
+  fs::create_directories(o.out);
+  for (const auto& entry : fs::directory_iterator(o.out)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("episodes.w", 0) == 0 && entry.path().extension() == ".csv") {
+      throw cli::UsageError(o.out + " holds " + name + " of the earlier layout (rows per worker, no shards); "
+                            "`stap_eval report` still reads it: run into another --out");
+    }
+  }
+  const fs::path shards = fs::path(o.out) / "shards";
+  fs::create_directories(shards);
+  remove_dead_staging(shards);
+  const std::set<EpisodeKey> done = done_episodes(shards, preset.name);
+  const std::vector<PlannedShard> planned = plan_shards(o, tasks.names, methods, preset.name, done, shards);
+
+  long total = 0;
+  for (const PlannedShard& p : planned) total += p.work.instances;
   std::cout << "stap_eval: " << total << " episodes to run (" << done.size() << " already in " << o.out << "), "
-            << o.workers << " workers, preset " << preset.name << "\n"
+            << planned.size() << " shards, " << o.workers << " workers, preset " << preset.name << "\n"
             << std::flush;
-  const long before = count_rows(o.out);
   ProgressBar bar;
+  long finished = 0;
   const auto started = std::chrono::steady_clock::now();
   ProcessPoolCallbacks callbacks;
-  callbacks.work = [&](const WorkerContext& worker) { return run_worker(o, items, worker, tasks); };
+  callbacks.work = [&](const WorkerContext& worker) {
+    ShardRunner runner(w.models, w.preset, methods, w.threads, tasks);
+    std::uint32_t index = 0;
+    while (worker.next_item(index)) {
+      runner.run(planned.at(index).directory, planned.at(index).work, w.command,
+                 [&](const EpisodeKey&) { worker.report({static_cast<std::uint32_t>(worker.worker()), index, {1}}); });
+    }
+    return 0;
+  };
+  callbacks.on_report = [&](const WorkerReport& r) { finished += r.values[0]; };
   callbacks.tick_seconds = 0.5;
   callbacks.on_tick = [&](bool final) {
-    if (o.quiet) return;
-    const long finished = count_rows(o.out) - before;
+    if (w.quiet) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     bar.update("episodes", finished, total, elapsed > 0 ? finished / elapsed : 0.0, "", final);
   };
-  const int failures = total > 0 ? run_process_pool(o.workers, static_cast<std::uint32_t>(total), callbacks) : 0;
-  if (!o.quiet) bar.finish();
-  write_evaluation_report(o.out, o.command);
+  const int failures =
+      planned.empty() ? 0 : run_process_pool(o.workers, static_cast<std::uint32_t>(planned.size()), callbacks);
+  if (!w.quiet) bar.finish();
+  // Shards of earlier runs over other instances are merged too: DIR is the sum of everything run into it.
+  merge_shards(shard_directories(shards), o.out, w.command, /*require_complete_grid=*/false);
   if (failures > 0) {
     std::cerr << failures << " worker(s) failed; re-run the same command to resume\n";
     return 1;
@@ -158,21 +184,11 @@ int eval_run(Options o, const std::string& command_line) {
 void add_eval_run_command(cli::Command& program) {
   auto o = std::make_shared<Options>();
   cli::Command& c =
-      program.subcommand("run", "evaluate planners on tasks (resumable, parallel), then write the report");
-  c.out(o->out, "evaluation directory (created)").required();
-  c.option("--tasks", o->tasks, "task names (comma-separated or repeated), or all").delimiter(',').value_name("LIST");
-  c.option("--methods", o->methods, "methods (comma-separated or repeated)")
-      .delimiter(',')
-      .choices(planning::planner_methods());
-  c.option("--instances", o->instances, "instances per task and method (the reference: 100)").range(1, 1000000);
-  c.option("--first-instance", o->first_instance, "first instance; instance i uses scene seed i").range(0, 1e9);
-  c.option("--preset", o->preset, "planner preset: cpu or paper, or a .yaml file").value_name("NAME|FILE");
-  c.option("--models", o->models, "skill library directory").env("STAP_MODELS_DIR").value_name("DIR");
+      program.subcommand("run", "evaluate planners on tasks (resumable, parallel shards), then write the report");
+  c.out(o->out, "evaluation directory (created; shards in DIR/shards/)").required();
+  add_eval_work_options(c, o->work, "instances per task and method (the reference: 100)");
   c.option("--workers", o->workers, "worker processes").range(1, 64);
-  c.threads(o->threads, "rollout threads per worker");
-  c.option("--tasks-dir", o->tasks_dir, "where the task files are (empty: the usual search)").value_name("DIR");
-  c.option("--command", o->command, "the command summary.md names (empty: this command line)").value_name("TEXT");
-  c.quiet(o->quiet);
+  c.option("--shard-size", o->shard_size, "instances per shard (the unit of resume)").range(1, 1000000);
   c.footer(kAbout);
   c.action([o, command = &c] { return eval_run(*o, command->command_line()); });
 }
