@@ -18,5 +18,11 @@ if(BUILD_TESTING)
   # --help, unknown options and --version of every command the README shows; its quick commands run for real.
   add_test(NAME cli_of_readme_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_cli.sh ${ROOT})
   set_tests_properties(cli_of_readme_commands PROPERTIES TIMEOUT 300 ENVIRONMENT "STAP_DOMAIN_ID=93")
+  # Task and motion planning from stapctl: a TAMP problem, a goal, bad PDDL, an unsolvable goal.
+  add_test(NAME goal_solve_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_goal_solve.sh ${ROOT})
+  set_tests_properties(goal_solve_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=97")
+  # Long jobs killed with SIGKILL at random points and re-run end exactly as uninterrupted runs (no DDS).
+  add_test(NAME resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resume_after_kill.sh ${ROOT})
+  set_tests_properties(resume_after_kill PROPERTIES TIMEOUT 400)
 endif()
 install(FILES package.xml DESTINATION share/${PROJECT_NAME})
