@@ -55,17 +55,22 @@ const std::vector<std::string>& DatasetSkillEnvironment::arguments() const {
 
 SkillObservation DatasetSkillEnvironment::reset(std::uint64_t seed) {
   active_ = false;
-  const std::uint32_t call = scenes_->draw_call(seed);
-  std::optional<DatasetScene> drawn = scenes_->scene(call, seed);
-  if (!drawn) {
-    throw sim::SceneGenerationError("no scene of " + call_table().calls[call].action.to_string() + " for seed " +
-                                    std::to_string(seed) + " or its " + std::to_string(config_.scene_retries) +
-                                    " retries",
-                                    sim::GenerationStats{});
+  // A scene is a function of its seed: the same seed again (several actions tried on one episode) reuses it.
+  if (!has_scene_ || seed != episode_seed_) {
+    has_scene_ = false;
+    const std::uint32_t call = scenes_->draw_call(seed);
+    std::optional<DatasetScene> drawn = scenes_->scene(call, seed);
+    if (!drawn) {
+      throw sim::SceneGenerationError("no scene of " + call_table().calls[call].action.to_string() + " for seed " +
+                                      std::to_string(seed) + " or its " + std::to_string(config_.scene_retries) +
+                                      " retries",
+                                      sim::GenerationStats{});
+    }
+    call_ = call;
+    scene_ = std::move(*drawn);
+    episode_seed_ = seed;
+    has_scene_ = true;
   }
-  call_ = call;
-  scene_ = std::move(*drawn);
-  has_scene_ = true;
   const WorldSnapshot& state = scene_.scene.snapshot;
   argument_rows_.clear();
   for (const std::string& name : arguments()) argument_rows_.push_back(find_object_row(state.objects, name));

@@ -7,7 +7,8 @@
 /// An episode: reset(seed) draws a call and its scene exactly as the shard generator does for an execution
 /// seed (dataset_scenes.hpp), and encodes Γ (other objects shuffled by a stream of the seed) and the dynamics
 /// state; sample_heuristic_action() is the dataset action sampler (dataset_action.hpp); step(action) restores
-/// the scene, executes the primitive and ends the episode. Deterministic for the seed. Not thread-safe.
+/// the scene, executes the primitive and ends the episode. Deterministic for the seed; a reset with the seed
+/// of the current scene reuses that scene (it would be generated the same). Not thread-safe.
 
 #include <cstdint>
 #include <memory>
@@ -52,6 +53,7 @@ class DatasetSkillEnvironment : public SkillEnvironment {
   bool has_scene_ = false;
   bool active_ = false;
   std::uint32_t call_ = 0;
+  std::uint64_t episode_seed_ = 0;
   DatasetScene scene_;
   std::vector<int> argument_rows_;
   std::mt19937_64 sampler_rng_;
