@@ -8,7 +8,7 @@ find_package(stap_dds REQUIRED)
 find_package(stap_cli REQUIRED)
 
 stap_add_executable(stapctl
-  SOURCES src/main.cpp src/graph.cpp src/generic_endpoint.cpp
+  SOURCES src/main.cpp src/graph.cpp src/generic_endpoint.cpp src/solve.cpp
   LIBS stap_dds::stap_dds stap_cli::stap_cli)
 
 # Bash completion (commands, options, and component, service and topic names from the live graph).

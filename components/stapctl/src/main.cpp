@@ -12,6 +12,9 @@
 //                 [--timeout S] [--render DIR] [--executive NAME]
 //                                                 plan (and execute) a task through the executive; prints the
 //                                                 plan and the predicted and actual outcome of every step
+//   stapctl solve [TASK] --goal GOAL | --problem NAME [--pddl-domain D] [--max-depth N] [--max-skeletons N] ...
+//                                                 a goal through <executive>/solve_v2: also every candidate
+//                                                 skeleton with its predicted success (solve.cpp)
 //
 // Options: --timeout SECONDS (discovery and call timeout, default 5), --domain ID (default STAP_DOMAIN_ID).
 // Exit code: 0 on success, 1 when the graph answered with an error status or nothing answered, 2 for usage.
@@ -32,6 +35,8 @@
 #include "generic_endpoint.hpp"
 #include "stap_cli/this_build.hpp"
 #include "graph.hpp"
+#include "solve.hpp"
+#include "typed_call.hpp"
 #include "stap_dds/component.hpp"
 #include "stap_dds/names.hpp"
 #include "stap_interfaces/msg/PlannerPubSubTypes.h"
@@ -49,11 +54,7 @@ struct Options {
   int domain_id = 0;
   int count = 0;  // echo: 0 = until interrupted
   std::string topic, service, request_yaml, component, parameter, value, transition;
-  // solve
-  std::string task, method, preset, render_directory, executive = "executive";
-  std::uint64_t seed = 0;
-  long budget = 0;
-  bool plan_only = false, open_loop = false;
+  stapctl::SolveOptions solve;
 };
 
 std::string full_topic_name(const std::string& name) {
@@ -219,12 +220,7 @@ int call(const Options& options) {
 template <class RequestPubSub, class ReplyPubSub>
 typename ReplyPubSub::type typed_call(const Options& options, const std::string& service,
                                       const typename RequestPubSub::type& request) {
-  stap::dds::ParticipantOptions participant_options;
-  participant_options.name = "stapctl";
-  participant_options.domain_id = options.domain_id;
-  auto participant = std::make_shared<stap::dds::Participant>(participant_options);
-  stap::dds::ServiceClient<RequestPubSub, ReplyPubSub> client(participant, service);
-  return client.call(request, stap::dds::CallOptions{options.timeout, 1000ms});
+  return stapctl::typed_call<RequestPubSub, ReplyPubSub>(options.domain_id, service, request, options.timeout);
 }
 
 int report(const msg::ReplyStatus& status) {
@@ -289,79 +285,11 @@ int lifecycle_set(const Options& options) {
   return 0;
 }
 
-std::string action_text(const std::array<double, 4>& a) {
-  char text[96];
-  std::snprintf(text, sizeof text, "[%+.2f, %+.2f, %+.2f, %+.2f]", a[0], a[1], a[2], a[3]);
-  return text;
-}
-
-std::string call_text(const msg::SkillCall& call) {
-  std::string out = call.skill() + "(";
-  for (std::size_t i = 0; i < call.arguments().size(); ++i) out += (i ? ", " : "") + call.arguments()[i];
-  return out + ")";
-}
-
 int solve(const Options& options) {
-  msg::SolveRequest request;
-  request.task(options.task);
-  request.seed(options.seed);
-  request.method(options.method);
-  request.preset(options.preset);
-  request.sample_budget(options.budget);
-  request.render_directory(options.render_directory);
-  request.plan_only(options.plan_only);
-  request.open_loop(options.open_loop);
-  const std::string& executive = options.executive;
-  // --timeout is the time limit of every plan here; the call waits for all of them and the execution.
-  Options call_options = options;
-  call_options.timeout = std::chrono::milliseconds(600000);
-  if (options.timeout_given) {
-    request.timeout_s(options.timeout.count() / 1000.0);
-    call_options.timeout = options.timeout * 20 + std::chrono::milliseconds(60000);
-  }
-  if (!request.render_directory().empty()) {
-    // The executive writes the frames: give it an absolute path.
-    char cwd[4096];
-    if (request.render_directory()[0] != '/' && getcwd(cwd, sizeof cwd) != nullptr) {
-      request.render_directory(std::string(cwd) + "/" + request.render_directory());
-    }
-  }
-  const auto reply =
-      typed_call<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(call_options, executive + "/solve", request);
-  if (const int code = report(reply.status())) return code;
-  const auto& plan = reply.first_plan();
-  const std::size_t T = plan.plan().size();
-  std::printf("solve %s seed %llu: %s (%s preset), %s\n", reply.task().c_str(),
-              static_cast<unsigned long long>(reply.seed()), reply.method().c_str(), reply.preset().c_str(),
-              !reply.executed() ? "plan only" : request.open_loop() ? "open loop" : "closed loop");
-  std::printf("plan: predicted success %.3f, %s in %.2f s, %lld samples\n", plan.predicted_success(),
-              plan.plan_status().c_str(), plan.planning_time_s(), static_cast<long long>(plan.samples()));
-  for (std::size_t t = 0; t < T; ++t) {
-    std::printf("  %zu/%zu %-24s a=%s  Q=%.3f\n", t + 1, T, call_text(plan.plan()[t]).c_str(),
-                action_text(plan.plan()[t].action()).c_str(), plan.q_mean()[t]);
-  }
-  if (reply.executed()) {
-    std::printf("executed:\n");
-    for (std::size_t t = 0; t < reply.steps().size(); ++t) {
-      const auto& s = reply.steps()[t];
-      const std::string outcome = s.reward() > 0.5 ? "success"
-                                                   : "FAILED (" + s.failure_reason() + ": " + s.failure_message() + ")";
-      std::printf("  %zu/%zu %-24s a=%s  predicted Q=%.3f  actual: %s\n", t + 1, T, call_text(s.call()).c_str(),
-                  action_text(s.call().action()).c_str(), s.predicted_q(), outcome.c_str());
-    }
-    for (std::size_t t = reply.steps().size(); t < T; ++t) {
-      std::printf("  %zu/%zu %-24s not reached\n", t + 1, T, call_text(plan.plan()[t]).c_str());
-    }
-    std::printf("task success: %s (sub-goals %.0f/%zu), predicted success %.3f%s, planning %.2f s, total %.2f s\n",
-                reply.success() ? "yes" : "no", reply.subgoal_completion() * static_cast<double>(T), T,
-                reply.predicted_success(), reply.cancelled() ? ", cancelled" : "", reply.planning_time_s(),
-                reply.total_time_s());
-  }
-  if (!reply.frames().empty()) {
-    std::printf("frames: %zu PNG files, %s ... %s\n", reply.frames().size(), reply.frames().front().c_str(),
-                reply.frames().back().c_str());
-  }
-  return 0;
+  stapctl::SolveOptions solve = options.solve;
+  solve.domain_id = options.domain_id;
+  if (options.timeout_given) solve.plan_timeout = options.timeout;
+  return stapctl::run_solve(solve);
 }
 
 // The commands, their arguments and options; each action runs one of the functions above.
@@ -415,21 +343,34 @@ void add_commands(stap::cli::Program& program, Options& o) {
   change.option("TRANSITION", o.transition, "the transition").required().choices(transition_names);
   change.action(with(lifecycle_set));
 
-  Command& solve_command = program.subcommand("solve", "plan and execute a task through <executive>/solve");
-  solve_command.option("TASK", o.task, "a task of config/tasks").required();
-  solve_command.seed(o.seed, "scene seed");
-  solve_command.option("--method", o.method, "planner method (empty: the executive's default, policy_cem)");
-  solve_command.option("--preset", o.preset, "planner preset (empty: cpu)");
-  solve_command.option("--budget", o.budget, "sample budget of every plan (0: the preset's)").range(0, 1e12);
-  solve_command.flag("--no-execute", o.plan_only, "plan only, do not execute");
-  solve_command.flag("--open-loop", o.open_loop, "execute the first plan as is instead of re-planning after every step");
-  solve_command.option("--render", o.render_directory, "the executive writes PNG frames of the execution to DIR")
+  Command& solve_command = program.subcommand(
+      "solve", "plan and execute a task through <executive>/solve, or a goal through <executive>/solve_v2");
+  stapctl::SolveOptions& s = o.solve;
+  solve_command.option("TASK", s.task, "a task of config/tasks (its scene and skeleton; with --goal: its scene)");
+  solve_command.option("--problem", s.problem, "a TAMP problem of config/pddl: its scene, domain and goal")
+      .value_name("NAME");
+  solve_command.option("--goal", s.goal, "a PDDL goal over the scene (the TASK's, the problem's, or the current one)")
+      .value_name("GOAL");
+  solve_command.option("--pddl-domain", s.pddl_domain, "the PDDL domain of --goal (empty: the problem's, else table)")
+      .value_name("NAME");
+  solve_command.option("--max-depth", s.max_depth, "most actions per candidate skeleton (0: the problem's, else 4)")
+      .range(0, 64);
+  solve_command.option("--max-skeletons", s.max_skeletons, "plan at most this many candidates (0: all)").range(0, 1e6);
+  solve_command.seed(s.seed, "scene seed");
+  solve_command.option("--method", s.method, "planner method (empty: the executive's default, policy_cem)");
+  solve_command.option("--preset", s.preset, "planner preset (empty: cpu)");
+  solve_command.option("--budget", s.budget, "sample budget of every plan (0: the preset's)").range(0, 1e12);
+  solve_command.flag("--no-execute", s.plan_only, "plan only, do not execute");
+  solve_command.flag("--open-loop", s.open_loop, "execute the first plan as is instead of re-planning after every step");
+  solve_command.option("--render", s.render_directory, "the executive writes PNG frames of the execution to DIR")
       .value_name("DIR");
-  solve_command.option("--executive", o.executive, "the executive component's name");
+  solve_command.option("--executive", s.executive, "the executive component's name");
   solve_command.footer(
+      "With --goal or --problem the task planner proposes the candidate skeletons; every one is planned and the\n"
+      "highest predicted success is executed (the candidates are printed, * marks the winner).\n"
       "--timeout S is the time limit of every plan here (the call waits as long as the plans and the execution "
       "take).\nExit status 0 when the executive answered (whether or not the task succeeded), 1 for a rejected "
-      "request\nor no answer, 2 for bad usage.");
+      "request,\nan unsolvable goal or no answer, 2 for bad usage.");
   solve_command.action(with(solve));
 }
 

@@ -8,6 +8,7 @@
 #include "stap_core/errors.hpp"
 #include "stap_dds/service_status.hpp"
 #include "stap_symbolic/enumerator.hpp"
+#include "stap_symbolic/errors.hpp"
 #include "stap_symbolic/parser.hpp"
 #include "stap_symbolic/task.hpp"
 #include "task_planner_server/pddl_files.hpp"
@@ -112,7 +113,15 @@ msg::EnumerateReply EnumerationService::enumerate(const msg::EnumerateRequest& r
     problem_text = scene.text;
     problem_file = "<goal over the scene>";
   }
-  const symbolic::Problem problem = symbolic::parse_problem(problem_text, domain, problem_file);
+  const symbolic::Problem problem = [&] {
+    try {
+      return symbolic::parse_problem(problem_text, domain, problem_file);
+    } catch (const symbolic::PddlError& e) {
+      if (request.goal().empty()) throw;
+      // The location is in the problem written around the goal: say which goal it was.
+      throw InvalidArgumentError("goal '" + request.goal() + "': " + e.what());
+    }
+  }();
   const symbolic::GroundTask task = symbolic::ground(domain, problem);
   reply.domain_name(domain.name);
   reply.problem_name(problem.name);
