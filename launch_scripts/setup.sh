@@ -25,6 +25,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # network namespaces for the CI test phase (ip, unshare)
   iproute2 util-linux
+  # scale-out engines: SLURM (a single-node cluster in the tests) with munge, GNU parallel
+  slurm-wlm munge parallel
 )
 
 build=1

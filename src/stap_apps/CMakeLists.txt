@@ -80,6 +80,15 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_shards.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_shards_out
       ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
   set_tests_properties(stap_eval_shards PROPERTIES TIMEOUT 180)
+  # The scale-out engines over the same shards: GNU parallel (launch_scripts/parallel_eval.sh) and a single-node
+  # SLURM cluster on 127.0.0.1 started by the test (launch_scripts/slurm/), each compared with stap_eval run.
+  add_test(NAME stap_eval_parallel
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_parallel.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_parallel_out
+      ${CMAKE_CURRENT_SOURCE_DIR}/../../models ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+  add_test(NAME stap_eval_slurm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/slurm_eval_array.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_slurm_out
+      ${CMAKE_CURRENT_SOURCE_DIR}/../../models ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+  set_tests_properties(stap_eval_parallel stap_eval_slurm PROPERTIES TIMEOUT 300)
   # The dataset pipeline on a tiny configuration: generate, determinism, resume, bad input named, train, install.
   add_test(NAME stap_data_pipeline_tiny
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/dataset_pipeline_tiny.sh $<TARGET_FILE:stap_data> $<TARGET_FILE:stap_train>
