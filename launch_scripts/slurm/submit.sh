@@ -13,7 +13,8 @@
 #   --per-shard P         P instances per evaluation shard (default 10): ceil(N/P) array tasks
 #   --models DIR          library to evaluate (default: DIR/models when a training stage runs, else $STAP_MODELS_DIR
 #                         or the workspace's models/)
-#   --generate-args, --train-args "..."  extra options of stap_data generate / stap_train (word-split)
+#   --generate-args, --train-args, --dynamics-args "..."  extra options (word-split) of stap_data generate, of
+#                         stap_train critic and actor, of stap_train dynamics
 #   --sbatch-args "..."   extra sbatch options for every job (--partition, --account, --time, ...)
 #   --dry-run             print the sbatch commands instead of submitting (job ids shown as <stage>)
 #
@@ -26,7 +27,7 @@ here="$STAP_ROOT/launch_scripts/slurm"
 die() { echo "[submit.sh] error: $*" >&2; exit 2; }
 
 work="" stages="generate,critic,actor,dynamics,eval" primitives="pick,place,pull,push" shards=6 first_shard=0
-instances=100 first_instance=0 per_shard=10 models="" generate_args="" train_args="" sbatch_args="" dry=0
+instances=100 first_instance=0 per_shard=10 models="" generate_args="" train_args="" dynamics_args="" sbatch_args="" dry=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --work) work=$2; shift 2 ;;
@@ -40,10 +41,11 @@ while [ $# -gt 0 ]; do
     --models) models=$2; shift 2 ;;
     --generate-args) generate_args=$2; shift 2 ;;
     --train-args) train_args=$2; shift 2 ;;
+    --dynamics-args) dynamics_args=$2; shift 2 ;;
     --sbatch-args) sbatch_args=$2; shift 2 ;;
     --dry-run) dry=1; shift ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -112,7 +114,7 @@ fi
 # shellcheck disable=SC2086
 if has dynamics; then
   sbatch_job dynamics "$after_gen" --array=0-$(( n_prims - 1 )) "$here/train.sbatch" dynamics \
-    "$work/data" "$work/runs" "$models" "$primitives" $train_args
+    "$work/data" "$work/runs" "$models" "$primitives" $dynamics_args
   dynamics=$job
 fi
 if has eval; then
@@ -126,4 +128,4 @@ if has eval; then
   evaluation=$job
   sbatch_job eval_merge "afterok:$evaluation" "$here/eval_merge.sbatch" "$work/eval" "$count"
 fi
-[ "$dry" -eq 1 ] || echo "[submit.sh] submitted; job ids in $work/jobs.txt; the merged evaluation will be $work/eval/merged/"
+[ "$dry" -eq 1 ] || echo "[submit.sh] submitted; job ids in $work/jobs.txt${evaluation:+; the merged evaluation will be $work/eval/merged/}"

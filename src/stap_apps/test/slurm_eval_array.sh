@@ -2,7 +2,8 @@
 # SLURM end to end on a single-node cluster on 127.0.0.1 that this test configures in its own directory, starts and
 # stops (launch_scripts/slurm/local_cluster.sh): launch_scripts/slurm/submit.sh submits a small evaluation as an
 # array of 4 shards and its merge (--dependency=afterok); the merged rows and summary equal `stap_eval run` on the
-# same work (timing columns aside). Then two DDS jobs at once on the node: each gets its own domain with the
+# same work (timing columns aside). A tiny dataset chain (generate -> critic -> actor, dynamics) runs through it
+# too. Then two DDS jobs at once on the node: each gets its own domain with the
 # shared-memory-only profile, sees its own component and not the other's, and opens no UDP socket.
 # Never skipped: without slurm-wlm, munge or root it fails and says why.
 set -euo pipefail
@@ -22,6 +23,7 @@ trap stop_cluster EXIT
 "$root/launch_scripts/slurm/local_cluster.sh" start "$cluster" 2 || fail "the local cluster did not start"
 export SLURM_CONF="$cluster/slurm.conf"
 export STAP_ROOT="$root"
+set +u; . "$root/install/setup.bash"; set -u  # stap_data, echo_server_main, stapctl
 
 # wait_jobs ID...: until none of them is pending or running; fails when one did not complete.
 wait_jobs() {
@@ -56,6 +58,17 @@ awk -v a="$started" -v b="$finished" 'BEGIN { printf "SLURM: 4 shards of 2 insta
 [ "$(ls -d slurm/eval/shards/shard_* | wc -l)" -eq 4 ] || fail "expected 4 shard directories"
 diff <(rows local/episodes.csv) <(rows slurm/eval/merged/episodes.csv) || fail "SLURM shards differ from stap_eval run"
 diff <(cut -d, -f1-8,11- local/summary.csv) <(cut -d, -f1-8,11- slurm/eval/merged/summary.csv) || fail "summaries differ"
+
+# The dataset chain on a tiny configuration: generate (one array task per shard) -> critic -> actor (index by
+# index) and dynamics; the installed model is there, and a shard equals the same shard generated here.
+"$root/launch_scripts/slurm/submit.sh" --work "$out/chain" --stages generate,critic,actor,dynamics --primitives pick \
+  --shards 2 --generate-args "--shard-size 24" --train-args "--time-budget 0 --steps 40 --batch 16 --eval-every 20 --quiet" \
+  --dynamics-args "--steps 40 --quiet" | tee chain.log
+wait_jobs $(awk '{print $2}' chain/jobs.txt)
+for f in sac.safetensors sac.json dynamics.safetensors; do [ -s "chain/models/pick/$f" ] || fail "the chain installed no pick/$f"; done
+stap_data generate pick --out here --shards 1:2 --shard-size 24 --workers 1 --quiet > /dev/null 2>&1 || fail "stap_data here"
+cmp chain/data/pick/shard_00001.safetensors here/pick/shard_00001.safetensors || fail "a SLURM dataset shard differs"
+echo "SLURM dataset chain: generate x2 -> critic -> actor, dynamics: done"
 
 # Two DDS jobs on the node at once: each waits for the other to be up before looking at the graph.
 mkdir -p dds
