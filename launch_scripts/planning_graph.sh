@@ -1,7 +1,9 @@
 # The planning graph, shared by demo.sh and bench.sh (source it after common.sh):
 #   sim_server_main --name sim, skill_server_main --name skills (the shipped models), and
-#   stap_container planner_server::PlannerServer=planner executive::Executive=executive,
-# on the loopback profile and STAP_DOMAIN_ID. The planner's rollouts go through skills/rollout.
+#   stap_container planner_server::PlannerServer=planner task_planner_server::TaskPlannerServer=task_planner
+#   executive::Executive=executive,
+# on the loopback profile and STAP_DOMAIN_ID. The planner's rollouts go through skills/rollout; the
+# executive's goals (solve_v2) go through task_planner/enumerate.
 # shellcheck shell=bash
 
 planning_graph_pids=()
@@ -30,12 +32,13 @@ YAML
   planning_graph_pids+=($!)
   skill_server_main --name skills --params "$planning_graph_dir/params.yaml" >"$planning_graph_dir/skills.log" 2>&1 &
   planning_graph_pids+=($!)
-  stap_container planner_server::PlannerServer=planner executive::Executive=executive \
+  stap_container planner_server::PlannerServer=planner task_planner_server::TaskPlannerServer=task_planner \
+    executive::Executive=executive \
     --params "$planning_graph_dir/params.yaml" >"$planning_graph_dir/container.log" 2>&1 &
   planning_graph_pids+=($!)
   planning_graph_wait_for_line "$planning_graph_dir/sim.log" "active: sim" 30
   planning_graph_wait_for_line "$planning_graph_dir/skills.log" "active: skills" 30
-  planning_graph_wait_for_line "$planning_graph_dir/container.log" "active: planner executive" 30
+  planning_graph_wait_for_line "$planning_graph_dir/container.log" "active: planner task_planner executive" 30
 }
 
 # SIGINT to every process and wait; prints their "shut down cleanly" lines; returns the first non-zero status.

@@ -13,6 +13,7 @@
   <test_depend>skill_server</test_depend>
   <test_depend>planner_server</test_depend>
   <test_depend>executive</test_depend>
+  <test_depend>task_planner_server</test_depend>
   <test_depend>motion_server</test_depend>
   <test_depend>stap_render</test_depend>
   <test_depend>stap_apps</test_depend>

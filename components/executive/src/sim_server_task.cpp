@@ -35,6 +35,13 @@ stap::WorldSnapshot SimServerTask::reset(const std::string& task, std::uint64_t 
   return sim_server::from_message(checked(reset_.call(request, options_), service_ + "/reset").snapshot());
 }
 
+stap::WorldSnapshot SimServerTask::reset_inline(const std::string& task_yaml, std::uint64_t seed) {
+  msg::ResetRequest request;
+  request.task_yaml(task_yaml);
+  request.seed(seed);
+  return sim_server::from_message(checked(reset_.call(request, options_), service_ + "/reset").snapshot());
+}
+
 stap::WorldSnapshot SimServerTask::snapshot() const {
   return sim_server::from_message(
       checked(get_.call(msg::GetStateRequest(), options_), service_ + "/get_world_state").snapshot());

@@ -2,12 +2,14 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "planner_server/cancellable_run.hpp"
 #include "stap_core/config.hpp"
 #include "stap_dds/component.hpp"
 #include "stap_interfaces/msg/PlannerPubSubTypes.h"
+#include "stap_interfaces/msg/SolveV2PubSubTypes.h"
 
 namespace executive {
 
@@ -20,6 +22,9 @@ struct ExecutiveConfig {
   int max_sample_budget = 100000000;
   int queue_capacity = 4;                   ///< solve requests waiting behind the running one; more: UNAVAILABLE
   std::string tasks_dir;                    ///< "" = STAP_TASKS_DIR, then the installed config/tasks
+  std::string task_planner_service = "task_planner";  ///< the task_planner_server's name (solve_v2 goals)
+  double task_planning_call_timeout_s = 120.0;        ///< the enumerate call of a goal
+  std::string pddl_dir;                     ///< TAMP problems; "" = STAP_PDDL_DIR, then the installed config/pddl
 
   template <class Archive>
   void serialize(Archive& a) {
@@ -33,6 +38,10 @@ struct ExecutiveConfig {
             Range{1, 2000000000});
     a.field("queue_capacity", queue_capacity, "solve requests that may wait behind the running one (more get UNAVAILABLE)", Range{1, 64});
     a.field("tasks_dir", tasks_dir, "task directory; empty: STAP_TASKS_DIR, then the installed tasks");
+    a.field("task_planner_service", task_planner_service, "component name of the task_planner_server");
+    a.field("task_planning_call_timeout_s", task_planning_call_timeout_s, "timeout of the enumerate call of a goal",
+            Range{0.1, 3600});
+    a.field("pddl_dir", pddl_dir, "TAMP problem directory; empty: STAP_PDDL_DIR, then the installed config/pddl");
   }
 };
 
@@ -41,9 +50,15 @@ struct ExecutiveConfig {
 ///           keeps its current world), plans the skeleton through planner_server and executes it step by
 ///           step in sim_server (closed loop: re-plan after every step; or open loop; or plan only), with
 ///           the outcome of every step, task success, planning time and optionally PNG frames
+///   solve_v2  SolveRequestV2 → SolveReplyV2: the same for a task or a skeleton, and for a goal (a TAMP problem
+///           of config/pddl, or a PDDL goal over the scene): task_planner_server enumerates the skeletons,
+///           every one is planned (greedy: the first only), the highest predicted success wins (SCOD policy
+///           CEM: ties to the lower uncertainty), and it is executed closed loop from its plan; the reply lists
+///           every candidate
 ///   cancel  CancelRequest → CancelReply: stops the running solve (planning is cancelled, no further step runs)
-/// and the topics rt/stap/<name>/progress (PlanProgress while planning) and rt/stap/<name>/result (the last
-/// SolveReply, latched). Solves run one at a time; up to queue_capacity wait, more get UNAVAILABLE. Bad
+/// and the topics rt/stap/<name>/progress (PlanProgress while planning), rt/stap/<name>/result (the last
+/// SolveReply, latched) and rt/stap/<name>/result_v2 (the last SolveReplyV2, latched). Solves of both
+/// versions run one at a time; up to queue_capacity wait per service, more get UNAVAILABLE. Bad
 /// requests (unknown task, method, preset or skill, wrong arity, objects not in the scene, budgets or
 /// timeouts out of range) get INVALID_ARGUMENT.
 class Executive : public stap::dds::Component {
@@ -57,13 +72,18 @@ class Executive : public stap::dds::Component {
 
  private:
   stap::msg::SolveReply solve(const stap::msg::SolveRequest& request);
+  stap::msg::SolveReplyV2 solve_v2(const stap::msg::SolveRequestV2& request);  // solve_v2.cpp
 
   ExecutiveConfig config_;
+  std::mutex solving_;  // one solve at a time across solve and solve_v2 (one sim_server, one cancel flag)
   planner_server::CancellableRun run_;
   std::unique_ptr<stap::dds::Publisher<stap::msg::PlanProgressPubSubType>> progress_;
   std::unique_ptr<stap::dds::Publisher<stap::msg::SolveReplyPubSubType>> result_;
+  std::unique_ptr<stap::dds::Publisher<stap::msg::SolveReplyV2PubSubType>> result_v2_;
   std::unique_ptr<stap::dds::ServiceServer<stap::msg::SolveRequestPubSubType, stap::msg::SolveReplyPubSubType>>
       solve_;
+  std::unique_ptr<stap::dds::ServiceServer<stap::msg::SolveRequestV2PubSubType, stap::msg::SolveReplyV2PubSubType>>
+      solve_v2_;
   std::unique_ptr<stap::dds::ServiceServer<stap::msg::CancelRequestPubSubType, stap::msg::CancelReplyPubSubType>>
       cancel_service_;
 };

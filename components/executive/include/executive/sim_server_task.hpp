@@ -20,6 +20,8 @@ class SimServerTask : public stap::TaskSimulator {
 
   /// `<sim>/reset` to `task` (a name of config/tasks) with `seed`; the generated scene.
   stap::WorldSnapshot reset(const std::string& task, std::uint64_t seed);
+  /// `<sim>/reset` to an inline task (`task_yaml`, as config/tasks writes one) with `seed`.
+  stap::WorldSnapshot reset_inline(const std::string& task_yaml, std::uint64_t seed);
   /// Errors of all calls: stap::InvalidArgumentError when sim_server answers INVALID_ARGUMENT (an unknown
   /// task, skill or object, a wrong arity, ...), stap::dds::ServiceError with its code otherwise (TIMEOUT
   /// when it does not answer).
