@@ -249,9 +249,11 @@ int data_evaluate(const DataEvaluateOptions& o) {
   record["summary"] = summary.to_json();
   nn::write_file_atomically(stem + ".json", record.dump(2) + "\n");
 
-  std::printf("%s, %s distribution: %d held-out episodes, %d feasible (%.1f %%; %ld searched actions)\n",
+  std::printf("%s, %s distribution: %d held-out episodes, %d feasible (%.1f %%; %ld searched actions, search recall "
+              "%s where a library succeeded)\n",
               o.primitive.c_str(), o.distribution.c_str(), summary.episodes, summary.feasible_episodes,
-              100.0 * summary.feasible_episodes / std::max(1, summary.episodes), summary.search_executions);
+              100.0 * summary.feasible_episodes / std::max(1, summary.episodes), summary.search_executions,
+              percent(summary.search_recall).c_str());
   std::printf("%-12s %8s %9s %10s %10s %10s %10s\n", "library", "success", "feasible", "min-Q ECE", "min-Q AUROC",
               "mean-Q ECE", "mean-Q AUROC");
   for (const data::SkillHeldOutMetrics& m : summary.skills) {
@@ -277,8 +279,8 @@ int data_evaluation_report(const DataEvaluationReportOptions& o) {
                    "` from the `stap_data evaluate` results in this directory. Success: the deterministic policy; "
                    "feasible: episodes where some action succeeds (the libraries' actions, else up to the searched "
                    "actions); AUROC / ECE: clamp(min-head Q) at planner-like actions (policy mean + N(0, sigma^2)).\n\n"
-                   "| primitive | distribution | episodes | feasible | library | success | success (feasible) | "
-                   "AUROC | ECE |\n|---|---|---|---|---|---|---|---|---|\n";
+                   "| primitive | distribution | episodes | feasible | search recall | library | success | "
+                   "success (feasible) | AUROC | ECE |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& f : files) {
     const nn::Json j = nn::Json::parse(nn::read_file(f.string()));
     if (!j.contains("summary") || !j.contains("primitive")) continue;  // not an evaluate result
@@ -287,7 +289,7 @@ int data_evaluation_report(const DataEvaluationReportOptions& o) {
     for (const nn::Json& l : s.at("skills")) {
       md += "| " + j.at("primitive").get<std::string>() + " | " + distribution + " | " +
             std::to_string(nn::json_int(s.at("episodes"))) + " | " + percent(nn::json_double(s.at("feasible_fraction"))) +
-            " | " + l.at("name").get<std::string>() + " | " + percent(nn::json_double(l.at("success_rate"))) + " | " +
+            " | " + cell(s.at("search_recall")) + " | " + l.at("name").get<std::string>() + " | " + percent(nn::json_double(l.at("success_rate"))) + " | " +
             cell(l.at("feasible_success_rate")) + " | " + cell(l.at("planner_like_min_q").at("auroc")) + " | " +
             cell(l.at("planner_like_min_q").at("ece")) + " |\n";
     }

@@ -98,12 +98,13 @@ HeldOutEpisode evaluate_held_out_episode(SkillEnvironment& environment, const Se
     episode.skills.push_back(outcome);
   }
   std::mt19937_64 search_rng(nn::derive_seed(episode.seed, kSearchStream, 0));
-  while (!episode.feasible && episode.search_executions < config.search_actions) {
+  while (!episode.search_succeeded && episode.search_executions < config.search_actions) {
     environment.reset(episode.seed);
     const ActionVector action = search(search_rng);
     ++episode.search_executions;
-    episode.feasible = environment.step(action).reward > 0.5f;
+    episode.search_succeeded = environment.step(action).reward > 0.5f;
   }
+  episode.feasible = episode.feasible || episode.search_succeeded;
   return episode;
 }
 
@@ -111,6 +112,7 @@ HeldOutSummary summarize_held_out(const std::vector<HeldOutEpisode>& episodes, c
                                   int calibration_bins) {
   HeldOutSummary summary;
   summary.episodes = static_cast<int>(episodes.size());
+  int skill_successes = 0, recalled = 0;
   for (const HeldOutEpisode& e : episodes) {
     if (e.skills.size() != names.size()) {
       throw InvalidArgumentError("episode " + std::to_string(e.index) + " has " + std::to_string(e.skills.size()) +
@@ -118,7 +120,14 @@ HeldOutSummary summarize_held_out(const std::vector<HeldOutEpisode>& episodes, c
     }
     summary.feasible_episodes += e.feasible ? 1 : 0;
     summary.search_executions += e.search_executions;
+    const bool skill_succeeded = std::any_of(e.skills.begin(), e.skills.end(), [](const SkillEpisodeOutcome& o) {
+      return o.deterministic.success || o.planner_like.success;
+    });
+    skill_successes += skill_succeeded ? 1 : 0;
+    recalled += skill_succeeded && e.search_succeeded ? 1 : 0;
   }
+  summary.search_recall = skill_successes > 0 ? static_cast<double>(recalled) / skill_successes
+                                              : std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k < names.size(); ++k) {
     SkillHeldOutMetrics m;
     m.name = names[k];
@@ -157,6 +166,7 @@ nn::Json HeldOutSummary::to_json() const {
   j["feasible_episodes"] = feasible_episodes;
   j["feasible_fraction"] = episodes > 0 ? static_cast<double>(feasible_episodes) / episodes : 0.0;
   j["search_executions"] = search_executions;
+  j["search_recall"] = std::isfinite(search_recall) ? nn::Json(search_recall) : nn::Json(nullptr);
   nn::Json list = nn::Json::array();
   for (const SkillHeldOutMetrics& m : skills) {
     nn::Json s = nn::Json::object();
@@ -175,7 +185,7 @@ nn::Json HeldOutSummary::to_json() const {
 }
 
 std::string held_out_csv_header(const std::vector<std::string>& names) {
-  std::string h = "episode,seed,feasible,search_executions";
+  std::string h = "episode,seed,feasible,search_succeeded,search_executions";
   for (const std::string& n : names) {
     for (const char* kind : {"det", "noisy"}) {
       for (const char* field : {"success", "q_min", "q_mean", "failure"}) h += "," + n + "." + kind + "." + field;
@@ -186,7 +196,7 @@ std::string held_out_csv_header(const std::vector<std::string>& names) {
 
 std::string held_out_csv_row(const HeldOutEpisode& e) {
   std::string row = std::to_string(e.index) + "," + std::to_string(e.seed) + "," + (e.feasible ? "1" : "0") + "," +
-                    std::to_string(e.search_executions);
+                    (e.search_succeeded ? "1" : "0") + "," + std::to_string(e.search_executions);
   for (const SkillEpisodeOutcome& o : e.skills) {
     for (const ActionOutcome* a : {&o.deterministic, &o.planner_like}) {
       row += std::string(",") + (a->success ? "1" : "0") + "," + format_double(a->q_min) + "," +
@@ -201,7 +211,7 @@ HeldOutEpisode parse_held_out_csv_row(const std::string& line, std::size_t num_s
   std::stringstream in(line);
   for (std::string cell; std::getline(in, cell, ',');) f.push_back(cell);
   if (!line.empty() && line.back() == ',') f.emplace_back();
-  const std::size_t expected = 4 + num_skills * 8;
+  const std::size_t expected = 5 + num_skills * 8;
   if (f.size() != expected) {
     throw InvalidArgumentError("held-out row has " + std::to_string(f.size()) + " fields, not " +
                                std::to_string(expected) + ": '" + line + "'");
@@ -211,12 +221,13 @@ HeldOutEpisode parse_held_out_csv_row(const std::string& line, std::size_t num_s
     e.index = std::stoi(f[0]);
     e.seed = std::stoull(f[1]);
     e.feasible = f[2] == "1";
-    e.search_executions = std::stoi(f[3]);
+    e.search_succeeded = f[3] == "1";
+    e.search_executions = std::stoi(f[4]);
     for (std::size_t k = 0; k < num_skills; ++k) {
       SkillEpisodeOutcome o;
       ActionOutcome* actions[2] = {&o.deterministic, &o.planner_like};
       for (int a = 0; a < 2; ++a) {
-        const std::size_t base = 4 + k * 8 + static_cast<std::size_t>(a) * 4;
+        const std::size_t base = 5 + k * 8 + static_cast<std::size_t>(a) * 4;
         actions[a]->success = f[base] == "1";
         actions[a]->q_min = std::stod(f[base + 1]);
         actions[a]->q_mean = std::stod(f[base + 2]);

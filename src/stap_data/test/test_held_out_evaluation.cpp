@@ -16,7 +16,8 @@ HeldOutEpisode episode(int index, bool feasible, std::vector<bool> successes) {
   e.index = index;
   e.seed = 1000 + static_cast<std::uint64_t>(index);
   e.feasible = feasible;
-  e.search_executions = feasible ? 0 : 100;
+  e.search_succeeded = feasible && index % 2 == 0;
+  e.search_executions = e.search_succeeded ? 3 : 100;
   for (bool s : successes) {
     SkillEpisodeOutcome o;
     o.deterministic.success = s;
@@ -52,7 +53,10 @@ TEST(HeldOutEvaluation, SummaryCountsSuccessOverallAndOnTheFeasibleSubset) {
   const HeldOutSummary s = summarize_held_out(episodes, {"a", "b"}, 10);
   EXPECT_EQ(s.episodes, 4);
   EXPECT_EQ(s.feasible_episodes, 2);
-  EXPECT_EQ(s.search_executions, 200);
+  EXPECT_EQ(s.search_executions, 3 + 100 + 100 + 100);
+  // A skill succeeded in every episode ("b"'s planner-like action succeeds where its policy fails); the search
+  // found a success in episode 0 only.
+  EXPECT_DOUBLE_EQ(s.search_recall, 0.25);
   EXPECT_DOUBLE_EQ(s.skills[0].success_rate, 0.5);
   EXPECT_DOUBLE_EQ(s.skills[0].feasible_success_rate, 1.0);
   EXPECT_DOUBLE_EQ(s.skills[1].feasible_success_rate, 0.0);
@@ -62,7 +66,7 @@ TEST(HeldOutEvaluation, SummaryCountsSuccessOverallAndOnTheFeasibleSubset) {
   EXPECT_THROW(summarize_held_out(episodes, {"a"}, 10), InvalidArgumentError);
 }
 
-TEST(HeldOutEvaluation, TheSearchRunsOnlyWhenNoSkillSucceededAndStopsAtTheFirstSuccess) {
+TEST(HeldOutEvaluation, TheSearchStopsAtTheFirstSuccessAndDecidesFeasibilityWithoutSkills) {
   DatasetGeneratorConfig c;
   c.primitive = "pick";
   DatasetSkillEnvironment environment(c);
@@ -82,6 +86,7 @@ TEST(HeldOutEvaluation, TheSearchRunsOnlyWhenNoSkillSucceededAndStopsAtTheFirstS
     const HeldOutEpisode e = evaluate_held_out_episode(environment, search, {}, config, j);
     EXPECT_EQ(e.search_executions, calls);
     EXPECT_LE(e.search_executions, config.search_actions);
+    EXPECT_EQ(e.feasible, e.search_succeeded);  // no skills under test
     if (!e.feasible) {
       EXPECT_EQ(e.search_executions, config.search_actions);
     }

@@ -79,9 +79,12 @@ const GeneratedScene& SimulatedSkillEnvironment::scene() const {
 SkillObservation SimulatedSkillEnvironment::reset(std::uint64_t seed) {
   const auto start = Clock::now();
   active_ = false;
+  // A scene is a function of its seed: the same seed again (several actions tried on one episode) reuses it.
+  const bool same_scene = has_scene_ && seed == episode_seed_;
+  has_scene_ = has_scene_ && same_scene;
   // Rejection sampling can run out of attempts for an unlucky seed; a derived seed stands in for it so
   // that every episode index still has a (deterministic) episode.
-  for (int retry = 0;; ++retry) {
+  for (int retry = 0; !same_scene; ++retry) {
     const std::uint64_t scene_seed = retry == 0 ? seed : mix(seed, kRetryStream, static_cast<std::uint64_t>(retry));
     try {
       scene_ = generator_->generate(scene_seed);

@@ -6,11 +6,11 @@
 /// policy mean plus N(0, σ²), clipped, as CEM samples around it) — and the outcome is recorded beside the
 /// critic's prediction (clamp(min over heads), the planner's rule, and clamp(mean over heads)).
 ///
-/// Feasibility: an episode is feasible when some action succeeds on it. The skills' own actions are tried
-/// first; when none succeeds, up to `search_actions` actions of a search sampler (the dataset action sampler:
-/// heuristic + noise and uniform) are executed until one does. An episode left without a success is
-/// counted infeasible; with ≥ 100 searched actions this under-counts feasibility only for scenes where
-/// success needs luck the sampler rarely has.
+/// Feasibility: an episode is feasible when some action succeeds on it: one of the skills' own actions, or
+/// one of up to `search_actions` actions of a search sampler (the dataset action sampler: heuristic + noise
+/// and uniform), executed until one succeeds. The search runs on every episode, so its recall can be checked
+/// where a skill succeeded (HeldOutSummary::search_recall): an episode left without a success is counted
+/// infeasible, which under-counts feasibility where success needs luck the sampler rarely has.
 ///
 /// Episode j uses seed derive_seed(config.seed, kHeldOutEpisodeStream, j) — unused by training (shards hash
 /// (dataset seed, shard, j); SAC episodes use streams 1, 2 and 5) — and its noise comes from a stream of that
@@ -80,8 +80,9 @@ struct HeldOutEpisode {
   int index = 0;
   std::uint64_t seed = 0;
   std::vector<SkillEpisodeOutcome> skills;  ///< in the order of the skills under test
-  bool feasible = false;
-  int search_executions = 0;  ///< searched actions executed (0 when a skill's action succeeded)
+  bool feasible = false;       ///< a skill's action or a searched one succeeded
+  bool search_succeeded = false;
+  int search_executions = 0;   ///< searched actions executed (up to and including the first success)
 };
 
 /// The seed of held-out episode `index`.
@@ -111,6 +112,9 @@ struct HeldOutSummary {
   int episodes = 0;
   int feasible_episodes = 0;
   long search_executions = 0;
+  /// Of the episodes where some skill's action succeeded, the share where the search found a success too
+  /// (NaN without any): how far the search alone can be trusted to tell feasibility.
+  double search_recall = 0;
   std::vector<SkillHeldOutMetrics> skills;
   nn::Json to_json() const;
 };
@@ -119,7 +123,7 @@ struct HeldOutSummary {
 HeldOutSummary summarize_held_out(const std::vector<HeldOutEpisode>& episodes, const std::vector<std::string>& names,
                                   int calibration_bins);
 
-/// CSV of episodes: index, seed, feasible, search_executions, then per skill `<name>.<det|noisy>.<field>`.
+/// CSV of episodes: index, seed, feasible, search_succeeded, search_executions, then per skill `<name>.<det|noisy>.<field>`.
 std::string held_out_csv_header(const std::vector<std::string>& names);
 std::string held_out_csv_row(const HeldOutEpisode& episode);
 /// Parses a row written by held_out_csv_row for `names`. @throws stap::InvalidArgumentError for a bad row.
