@@ -5,6 +5,9 @@
 #                                         (planning: bench_planning, the time of the first full plan)
 #                                         (symbolic: bench_symbolic, PDDL parse + ground + enumerate of the
 #                                         TAMP problems, target <= 10 ms; A* on a logistics problem)
+#                                         (perception: bench_perception, the camera pipeline on one core
+#                                         on 640x480 synthetic images, target >= 15 frames/s at decimate 1,
+#                                         >= 30 at decimate 2)
 #
 # Each binary prints its table and writes bench_results/<name>.json.
 #

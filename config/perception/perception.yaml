@@ -3,7 +3,7 @@
 apriltag:
   family: 36h11
   size: 0.08
-  max_hamming: 0
+  max_hamming: 1
   detector:
     threads: 1
     decimate: 1.0

@@ -79,26 +79,31 @@ std::vector<TaggedObjectPose> estimate_object_poses(const PinholeCamera& camera,
     }
     if (!largest) continue;
 
-    // The 6-DoF pose of the largest tag says whether the object rests on the table.
-    const Eigen::Isometry3d free_pose = world_from_camera * camera_from_tag(camera, *largest, largest_known->size) *
-                                        object_from_tag(*largest_known).inverse();
-    const double tilt = std::acos(std::clamp(free_pose.linear()(2, 2), -1.0, 1.0));
-    const bool resting = tilt <= config.planar_tilt_tolerance &&
-                         std::abs(free_pose.translation().z() - object.resting_z) <= config.planar_tolerance;
-    if (resting) {
-      // Intersect every corner's ray with its tag's plane and fit x, y, yaw: far more precise than one small
-      // tag's full pose, whose tilt is poorly observed.
-      std::vector<Eigen::Vector2d> world_xy, model_xy;
-      for (const Correspondence& c : points) {
-        const auto hit = intersect_horizontal_plane(camera, world_from_camera, c.pixel, object.resting_z + c.model.z());
-        if (!hit) continue;
-        world_xy.push_back(hit->head<2>());
-        model_xy.push_back(c.model.head<2>());
-      }
-      if (world_xy.size() < 4) continue;
+    // Resting on the table is the rule: intersect every corner's ray with its tag's plane and fit x, y, yaw,
+    // which is far more precise than one small tag's full pose (whose tilt is poorly observed and can flip).
+    // Only when the corners do not fit a resting object does the largest tag's 6-DoF pose stand instead.
+    std::vector<Eigen::Vector2d> world_xy, model_xy;
+    for (const Correspondence& c : points) {
+      const auto hit = intersect_horizontal_plane(camera, world_from_camera, c.pixel, object.resting_z + c.model.z());
+      if (!hit) continue;
+      world_xy.push_back(hit->head<2>());
+      model_xy.push_back(c.model.head<2>());
+    }
+    bool resting = false;
+    double planar_rms = 1e300;
+    if (world_xy.size() == points.size()) {
       pose.world_from_object = planar_fit(world_xy, model_xy, object.resting_z);
-    } else {
-      pose.world_from_object = free_pose;
+      planar_rms = rms(camera, camera_from_world * pose.world_from_object, points);
+      resting = planar_rms <= config.planar_max_residual;
+    }
+    if (!resting) {
+      const Eigen::Isometry3d free_pose = world_from_camera * camera_from_tag(camera, *largest, largest_known->size) *
+                                          object_from_tag(*largest_known).inverse();
+      if (rms(camera, camera_from_world * free_pose, points) < planar_rms) {
+        pose.world_from_object = free_pose;
+      } else {
+        resting = planar_rms < 1e300;
+      }
     }
     pose.resting = resting;
     pose.rms_px = rms(camera, camera_from_world * pose.world_from_object, points);

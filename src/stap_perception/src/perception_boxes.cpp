@@ -8,17 +8,18 @@ namespace stap::perception {
 
 namespace {
 
+// A copy, not a pointer into result.objects: the boxes are appended to that vector while supports are in use.
 struct Support {
   std::string name;
   double z = 0.0;
-  // The supporting object's frame and top half-extents (none for the table).
-  const PerceivedObject* object = nullptr;
+  bool rack = false;
+  Eigen::Isometry3d world_from_top = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
 };
 
 bool over(const Support& s, const Eigen::Vector3d& p, double margin) {
-  const Eigen::Vector3d local = s.object->object.state.pose.isometry().inverse() * p;
-  const Eigen::Vector3d& size = s.object->object.state.box_size;
-  return std::abs(local.x()) <= 0.5 * size.x() - margin && std::abs(local.y()) <= 0.5 * size.y() - margin;
+  const Eigen::Vector3d local = s.world_from_top.inverse() * p;
+  return std::abs(local.x()) <= 0.5 * s.size.x() - margin && std::abs(local.y()) <= 0.5 * s.size.y() - margin;
 }
 
 PixelEvidence evidence_of(const ColorBlob& blob, const BoxFit& fit) {
@@ -34,10 +35,11 @@ PixelEvidence evidence_of(const ColorBlob& blob, const BoxFit& fit) {
 }  // namespace
 
 void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
-  std::vector<Support> supports{{"table", 0.0, nullptr}};
+  std::vector<Support> supports{{"table", 0.0, false, {}, {}}};
   for (const PerceivedObject& o : result.objects) {
     if (o.object.kind == ObjectKind::kRack && o.support == "table") {
-      supports.push_back({o.object.name, o.object.state.pose.position.z(), &o});
+      supports.push_back({o.object.name, o.object.state.pose.position.z(), true, o.object.state.pose.isometry(),
+                          o.object.state.box_size});
     }
   }
   const BoxFitConfig& fc = config_.fit;
@@ -56,12 +58,8 @@ void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
     for (const Support& s : supports) {
       const BoxFit fit = fit_box(camera_, result.world_from_camera, blob, size, BoxResting::kUpright, s.z, fc);
       const Eigen::Vector3d centre = fit.world_from_box.translation();
-      bool plausible = true;
-      if (s.object) {
-        plausible = over(s, centre, fc.support_margin);
-      } else {
-        for (const Support& r : supports) plausible = plausible && (!r.object || !over(r, centre, 0.0));
-      }
+      // The table is always possible (a box can stand under a rack); a rack only with the centre over its top.
+      const bool plausible = !s.rack || over(s, centre, fc.support_margin);
       if (plausible && fit.cost < best.cost) {
         best = fit;
         best_support = &s;

@@ -356,8 +356,10 @@ void SyntheticCamera::draw(const WorldSnapshot& snapshot, SyntheticView& view) c
     if (pixels.size() == 4) {
       t.min_edge_px = 1e300;
       for (int i = 0; i < 4; ++i) t.min_edge_px = std::min(t.min_edge_px, (pixels[i] - pixels[(i + 1) % 4]).norm());
+      // Over the whole plate: a tag whose white margin is covered is as good as hidden to a detector.
+      const auto plate_world = m.plate_corners(plate, world_from_object);
       cv::Mat mask(m.canvas, CV_8UC1, cv::Scalar(0));
-      m.fill(nullptr, &mask, m.polygon(square), cv::Scalar(), 255);
+      m.fill(nullptr, &mask, m.polygon(std::vector<Eigen::Vector3d>(plate_world.begin(), plate_world.end())), cv::Scalar(), 255);
       const int total = cv::countNonZero(mask);
       const int seen = cv::countNonZero(mask & (labels == kFirstPlateLabel + static_cast<int>(k)));
       t.visible_fraction = total > 0 ? static_cast<double>(seen) / total : 0.0;

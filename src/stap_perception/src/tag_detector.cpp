@@ -106,8 +106,10 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& gray) const {
     t.id = d->id;
     t.hamming = d->hamming;
     t.decision_margin = d->decision_margin;
-    for (int k = 0; k < 4; ++k) t.corners[k] = Eigen::Vector2d(d->p[k][0], d->p[k][1]);
-    t.center = Eigen::Vector2d(d->c[0], d->c[1]);
+    // The library puts pixel centres at +0.5 (pixel i covers [i, i + 1)); OpenCV and the camera model put them
+    // at integers. Measured on a bitmap scaled into an image: the black square's edges came back 0.5 px high.
+    for (int k = 0; k < 4; ++k) t.corners[k] = Eigen::Vector2d(d->p[k][0] - 0.5, d->p[k][1] - 0.5);
+    t.center = Eigen::Vector2d(d->c[0] - 0.5, d->c[1] - 0.5);
     out.push_back(t);
   }
   apriltag_detections_destroy(found);

@@ -143,12 +143,14 @@ int evaluate(const EvaluateOptions& o) {
           if (!seen) {
             ++box_missed;
             notable = true;
-            const bool rejected = std::any_of(r.rejected.begin(), r.rejected.end(),
-                                              [&](const RejectedObject& x) { return x.name == truth.name; });
-            box_rejected += rejected;
+            std::string reason;
+            for (const RejectedObject& x : r.rejected) {
+              if (x.name == truth.name) reason = ", rejected: " + x.reason;
+            }
+            box_rejected += !reason.empty();
             std::fprintf(stderr, "scene %d (%s seed %llu): %s missed (%.0f %% visible)%s\n", i, tasks[k].c_str(),
                          static_cast<unsigned long long>(seed), truth.name.c_str(), 100 * vis.visible_fraction(),
-                         rejected ? ", rejected" : "");
+                         reason.c_str());
           } else {
             boxes.add(pos_mm, yaw_deg);
             if (pos_mm > 8.0) notable = true;
@@ -170,7 +172,7 @@ int evaluate(const EvaluateOptions& o) {
     }
   }
   std::printf("stap_perception evaluate: %d scenes of %zu tasks, %s, decimate %.0f, 640x480 camera %s\n", o.scenes,
-              tasks.size(), o.no_noise ? "no noise" : "noise model (sigma 3, blur 1 px, +-20 %% exposure, JPEG 90, calibration 1 %% / 5 mm / 0.5 deg)",
+              tasks.size(), o.no_noise ? "no noise" : "noise model (sigma 3, blur 1 px, +-20 % exposure, JPEG 90, calibration 1 % / 5 mm / 0.5 deg)",
               o.decimate, camera.camera_name.c_str());
   boxes.print("boxes");
   hooks.print("hook");

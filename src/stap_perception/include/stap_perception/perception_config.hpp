@@ -155,10 +155,9 @@ struct PerceptionConfig {
   std::vector<TaggedObjectConfig> objects;
   std::vector<BoxColorConfig> boxes;
   BoxFitConfig fit;
-  /// Height above its object's frame origin of a tag on a plate resting on the hook or the rack (what the plane
-  /// constraint uses); objects rest flat unless the tag's 6-DoF pose says otherwise by more than these.
-  double planar_tolerance = 0.03;       ///< [m]
-  double planar_tilt_tolerance = 0.25;  ///< [rad]
+  /// A tagged object rests on the table when its tag corners fit the resting pose within this RMS reprojection
+  /// error [px]; otherwise its largest tag's 6-DoF pose is reported when that fits better.
+  double planar_max_residual = 1.5;
   /// Largest RMS reprojection error of the table tags' corners [px]; above it the table frame is not trusted.
   double max_table_reprojection = 3.0;
   /// The table's own state entry: its frame's centre in the world (the table tags define the world frame).
@@ -173,8 +172,7 @@ struct PerceptionConfig {
     a.field("objects", objects, "the tagged objects (hook, rack)");
     a.field("boxes", boxes, "the boxes: names, HSV thresholds, sizes");
     a.field("fit", fit, "box fit");
-    a.field("planar_tolerance", planar_tolerance, "resting height tolerance [m]", Range{0.0, 1.0});
-    a.field("planar_tilt_tolerance", planar_tilt_tolerance, "resting tilt tolerance [rad]", Range{0.0, 3.2});
+    a.field("planar_max_residual", planar_max_residual, "resting fit RMS limit [px]", Range{0.01, 100.0});
     a.field("max_table_reprojection", max_table_reprojection, "table tag RMS reprojection limit [px]",
             Range{0.01, 100.0});
     a.field("table_center", table_center, "table frame in the world [m]");

@@ -73,7 +73,7 @@ struct TagTruth {
   int id = -1;
   std::string object;
   double min_edge_px = 0.0;    ///< shortest projected edge of the black square
-  double visible_fraction = 0.0;
+  double visible_fraction = 0.0;  ///< of its whole plate (the tag and its white margin)
   bool inside_image = false;
 };
 

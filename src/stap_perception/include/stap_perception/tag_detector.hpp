@@ -4,7 +4,8 @@
 /// AprilTag detection with the C library Debian ships (libapriltag 3.3).
 ///
 /// Corner order is the library's: seen in the tag's own bitmap (x right, y down), corners[0] is bottom-left,
-/// then bottom-right, top-right, top-left; the corners are those of the black square of `size` metres.
+/// then bottom-right, top-right, top-left; the corners are those of the black square of `size` metres, in OpenCV's
+/// pixel convention (pixel centres at integer coordinates).
 
 #include <array>
 #include <memory>
