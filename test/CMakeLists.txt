@@ -18,6 +18,9 @@ if(BUILD_TESTING)
   # --help, unknown options and --version of every command the README shows; its quick commands run for real.
   add_test(NAME cli_of_readme_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_cli.sh ${ROOT})
   set_tests_properties(cli_of_readme_commands PROPERTIES TIMEOUT 300 ENVIRONMENT "STAP_DOMAIN_ID=93")
+  # A Cyclone DDS client of executive/solve: one request, sent once, in a private network namespace.
+  add_test(NAME cyclone_client_of_solve COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_cyclone_solve.sh ${ROOT})
+  set_tests_properties(cyclone_client_of_solve PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=94")
   # Task and motion planning from stapctl: a TAMP problem, a goal, bad PDDL, an unsolvable goal.
   add_test(NAME goal_solve_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_goal_solve.sh ${ROOT})
   set_tests_properties(goal_solve_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=97")

@@ -2,11 +2,15 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 
 #include "stap_dds/errors.hpp"
@@ -15,14 +19,26 @@
 
 namespace stap::dds {
 
-/// Counts matched readers of a writer and lets callers wait for them.
+/// Counts the matched readers of a writer, knows which they are, and lets callers wait for them.
 class MatchCounter : public eprosima::fastdds::dds::DataWriterListener {
  public:
+  using Guid = eprosima::fastrtps::rtps::GUID_t;
+  using GuidPrefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
     std::lock_guard<std::mutex> lock(mutex_);
     matched_ = status.current_count;
+    const Guid reader = eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle);
+    if (status.current_count_change > 0) readers_.insert(reader);
+    if (status.current_count_change < 0) readers_.erase(reader);
     changed_.notify_all();
+    if (status.current_count_change > 0 && on_reader_matched_) on_reader_matched_(reader);
+  }
+  /// Called (on a DDS thread, with the counter locked: keep it short) for every newly matched reader.
+  void on_reader_matched(std::function<void(const Guid&)> callback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_reader_matched_ = std::move(callback);
   }
   int matched() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -32,11 +48,32 @@ class MatchCounter : public eprosima::fastdds::dds::DataWriterListener {
     std::unique_lock<std::mutex> lock(mutex_);
     return changed_.wait_for(lock, timeout, [&] { return matched_ >= count; });
   }
+  std::set<Guid> matched_readers() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return readers_;
+  }
+  /// Waits until a reader of participant `participant` is matched. @returns its GUID, or nothing on timeout.
+  std::optional<Guid> wait_for_reader_in(const GuidPrefix& participant, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::optional<Guid> found;
+    changed_.wait_for(lock, timeout, [&] {
+      for (const Guid& reader : readers_) {
+        if (reader.guidPrefix == participant) {
+          found = reader;
+          return true;
+        }
+      }
+      return false;
+    });
+    return found;
+  }
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   int matched_ = 0;
+  std::set<Guid> readers_;
+  std::function<void(const Guid&)> on_reader_matched_;
 };
 
 /// A typed writer on one topic. `PubSubType` is a fastddsgen TopicDataType (its `type` is the message).
@@ -65,6 +102,7 @@ class Publisher {
   bool publish(const Message& message) { return writer_->write(const_cast<Message*>(&message)); }
 
   int matched() const { return matches_.matched(); }
+  MatchCounter& matches() { return matches_; }
   bool wait_for_subscribers(int count, std::chrono::milliseconds timeout) { return matches_.wait_for(count, timeout); }
   eprosima::fastdds::dds::DataWriter* writer() const { return writer_; }
 

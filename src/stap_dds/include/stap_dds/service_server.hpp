@@ -18,6 +18,7 @@
 
 #include "stap_dds/names.hpp"
 #include "stap_dds/publisher.hpp"
+#include "stap_dds/reply_gate.hpp"
 #include "stap_dds/service_status.hpp"
 
 namespace stap::dds {
@@ -30,6 +31,8 @@ struct ServiceOptions {
   bool reject_while_busy = false;
   /// Answered requests whose replies are kept, so that a resend is answered again instead of executed twice.
   std::size_t cached_replies = 32;
+  /// How long a reply may wait for the requester's reply reader (see ReplyGate).
+  ReplyGateOptions gate;
 };
 
 /// A DDS service: requests on rq/stap/<name>Request, replies on rr/stap/<name>Reply, correlated by the
@@ -38,7 +41,9 @@ struct ServiceOptions {
 /// Requests execute one at a time on the server's own thread, in arrival order. The handler's reply gets
 /// the status it set (default OK); an exception becomes the status `status_from_current_exception` gives, and
 /// the server keeps serving. A resend of a request that is in flight is ignored (its reply will come); a resend
-/// of one already answered gets the cached reply.
+/// of one already answered gets the cached reply. Replies leave through a ReplyGate on a sender thread of
+/// their own: a reply waits until the requester's reply reader can receive it, so a client sends each request
+/// once, whatever its DDS vendor.
 template <class RequestPubSubType, class ReplyPubSubType>
 class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -53,9 +58,11 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
         service_(service),
         handler_(std::move(handler)),
         options_(options),
-        replies_(participant, reply_topic_name(service), QosPreset::kServices) {
+        replies_(participant, reply_topic_name(service), QosPreset::kServices),
+        gate_(replies_.matches(), replies_.writer(), [this] { return replies_.publish(Reply()); }, options.gate) {
     auto* topic = participant_->template topic<RequestPubSubType>(request_topic_name(service));
     worker_ = std::thread([this] { serve(); });
+    sender_ = std::thread([this] { send_replies(); });
     reader_ = participant_->subscriber()->create_datareader(topic, reader_qos(QosPreset::kServices), this,
                                                             eprosima::fastdds::dds::StatusMask::data_available());
     if (reader_ == nullptr) {
@@ -80,55 +87,62 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex_);
     return executing_ || !queue_.empty();
   }
+  const ReplyGate& gate() const { return gate_; }
 
  private:
   using Key = std::pair<std::string, uint64_t>;
+  using GuidPrefix = ReplyGate::GuidPrefix;
+  struct Pending {
+    std::unique_ptr<Request> request;
+    GuidPrefix requester;  // participant of the request's writer: where the reply reader is expected
+  };
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     auto request = std::make_unique<Request>();
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(request.get(), &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      admit(std::move(request));
+      admit(std::move(request), eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle).guidPrefix);
       request = std::make_unique<Request>();
     }
   }
 
-  void admit(std::unique_ptr<Request> request) {
+  void admit(std::unique_ptr<Request> request, const GuidPrefix& requester) {
     const Key key{request->header().client_id(), request->header().sequence_number()};
     std::unique_lock<std::mutex> lock(mutex_);
     if (auto cached = answered_.find(key); cached != answered_.end()) {
       Reply reply = cached->second;
       lock.unlock();
-      replies_.publish(reply);
+      send(requester, std::move(reply));
       return;
     }
     if (in_flight_.count(key)) return;
     if (options_.reject_while_busy && (executing_ || !queue_.empty())) {
-      answer_now(key, lock, make_status(stap::msg::STATUS_FAILED_PRECONDITION,
+      answer_now(key, requester, lock, make_status(stap::msg::STATUS_FAILED_PRECONDITION,
                                         "'" + service_ + "' is busy executing another request; retry when it is done"));
       return;
     }
     if (queue_.size() >= options_.queue_capacity) {
-      answer_now(key, lock, make_status(stap::msg::STATUS_UNAVAILABLE,
+      answer_now(key, requester, lock, make_status(stap::msg::STATUS_UNAVAILABLE,
                                         "'" + service_ + "' has " + std::to_string(queue_.size()) +
                                             " requests waiting; retry later"));
       return;
     }
     in_flight_.insert(key);
-    queue_.push_back(std::move(request));
+    queue_.push_back(Pending{std::move(request), requester});
     wake_.notify_one();
   }
 
   // Answers without executing (busy, queue full); the answer is cached so a resend gets the same one.
-  void answer_now(const Key& key, std::unique_lock<std::mutex>& lock, const stap::msg::ReplyStatus& status) {
+  void answer_now(const Key& key, const GuidPrefix& requester, std::unique_lock<std::mutex>& lock,
+                  const stap::msg::ReplyStatus& status) {
     Reply reply;
     reply.header().client_id(key.first);
     reply.header().sequence_number(key.second);
     reply.status(status);
     remember(key, reply);
     lock.unlock();
-    replies_.publish(reply);
+    send(requester, std::move(reply));
   }
 
   void remember(const Key& key, const Reply& reply) {
@@ -142,15 +156,16 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
 
   void serve() {
     for (;;) {
-      std::unique_ptr<Request> request;
+      Pending pending;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
         if (stopping_) return;
-        request = std::move(queue_.front());
+        pending = std::move(queue_.front());
         queue_.pop_front();
         executing_ = true;
       }
+      const Request* request = pending.request.get();
       Reply reply;
       try {
         reply = handler_(*request);
@@ -167,7 +182,29 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
         remember(key, reply);
         executing_ = false;
       }
-      replies_.publish(reply);
+      send(pending.requester, std::move(reply));
+    }
+  }
+
+  void send(const GuidPrefix& requester, Reply reply) {
+    std::lock_guard<std::mutex> lock(outgoing_mutex_);
+    outgoing_.emplace_back(requester, std::move(reply));
+    outgoing_wake_.notify_one();
+  }
+
+  // Replies leave in order; a reply to a requester the gate does not know yet waits for it (bounded).
+  void send_replies() {
+    for (;;) {
+      std::pair<GuidPrefix, Reply> next;
+      {
+        std::unique_lock<std::mutex> lock(outgoing_mutex_);
+        outgoing_wake_.wait(lock, [&] { return sending_stopped_ || !outgoing_.empty(); });
+        if (sending_stopped_) return;
+        next = std::move(outgoing_.front());
+        outgoing_.pop_front();
+      }
+      gate_.open_for(next.first);
+      replies_.publish(next.second);
     }
   }
 
@@ -178,6 +215,13 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
     }
     wake_.notify_all();
     if (worker_.joinable()) worker_.join();
+    gate_.stop();
+    {
+      std::lock_guard<std::mutex> lock(outgoing_mutex_);
+      sending_stopped_ = true;
+    }
+    outgoing_wake_.notify_all();
+    if (sender_.joinable()) sender_.join();
   }
 
   std::shared_ptr<Participant> participant_;
@@ -185,11 +229,12 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   Handler handler_;
   ServiceOptions options_;
   Publisher<ReplyPubSubType> replies_;
+  ReplyGate gate_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<std::unique_ptr<Request>> queue_;
+  std::deque<Pending> queue_;
   std::set<Key> in_flight_;
   std::map<Key, Reply> answered_;
   std::deque<Key> answer_order_;
@@ -197,6 +242,11 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   bool stopping_ = false;
   std::atomic<uint64_t> executed_{0};
   std::thread worker_;
+  std::mutex outgoing_mutex_;
+  std::condition_variable outgoing_wake_;
+  std::deque<std::pair<GuidPrefix, Reply>> outgoing_;
+  bool sending_stopped_ = false;
+  std::thread sender_;
 };
 
 }  // namespace stap::dds
