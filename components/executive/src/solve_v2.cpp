@@ -146,6 +146,20 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
     }
     planner_server::throw_unless_ok(planned.status(), config.task_planner_service + "/enumerate");
     skeletons = planned.skeletons();
+    if (skeletons.front().steps().empty()) {
+      // The goal holds already (the enumeration yields the empty skeleton first, and only then): nothing to do.
+      msg::SkeletonCandidate done;
+      done.plan_status("solved");
+      done.predicted_success(1.0);
+      done.chosen(true);
+      reply.candidates().push_back(done);
+      reply.chosen(0);
+      reply.success(true);
+      reply.subgoal_completion(1.0);
+      reply.predicted_success(1.0);
+      reply.solve_status(msg::SOLVE_STATUS_SUCCEEDED);
+      return finish();
+    }
   } else {
     msg::TaskSkeleton only;
     only.steps(planner_server::to_message(goal.skeleton));

@@ -120,12 +120,24 @@ TEST(ExecutiveGoal, GoalOverATaskSceneIsExecutedAndBadGoalsAreRefused) {
   ASSERT_EQ(reply.steps().size(), 1u);
   EXPECT_EQ(reply.solve_status(), reply.success() ? msg::SOLVE_STATUS_SUCCEEDED : msg::SOLVE_STATUS_FAILED);
 
-  // The same goal over the world as it is now, with no task: the state comes from sim_server.
+  // Over the world as it is now, with no task: the state comes from sim_server. A goal that holds already
+  // (when the pick succeeded) is done without planning; another goal is planned.
   request.task("");
+  reply = solve.call(request, {180s, 1s});
+  ASSERT_EQ(reply.status().code(), msg::STATUS_OK) << reply.status().message();
+  if (has(reply.initial_symbolic_state(), "(inhand hook)")) {
+    EXPECT_EQ(reply.solve_status(), msg::SOLVE_STATUS_SUCCEEDED);
+    ASSERT_EQ(reply.candidates().size(), 1u);
+    EXPECT_TRUE(reply.candidates()[0].skeleton().steps().empty());
+    EXPECT_TRUE(reply.success());
+    EXPECT_FALSE(reply.executed());
+  }
+  request.goal("(on hook rack)");
   request.plan_only(true);
   reply = solve.call(request, {180s, 1s});
   ASSERT_EQ(reply.status().code(), msg::STATUS_OK) << reply.status().message();
   EXPECT_EQ(reply.solve_status(), msg::SOLVE_STATUS_PLANNED);
+  ASSERT_EQ(reply.candidates().size(), 1u);
 
   struct Case {
     std::string goal;
