@@ -27,5 +27,9 @@ if(BUILD_TESTING)
   # Long jobs killed with SIGKILL at random points and re-run end exactly as uninterrupted runs (no DDS).
   add_test(NAME resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resume_after_kill.sh ${ROOT})
   set_tests_properties(resume_after_kill PROPERTIES TIMEOUT 400)
+  # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
+  add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
+    ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)
+  set_tests_properties(graph_across_hosts PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=98")
 endif()
 install(FILES package.xml DESTINATION share/${PROJECT_NAME})
