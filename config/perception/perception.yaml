@@ -42,5 +42,6 @@ fit:
   tipped_margin: 0.7
   max_residual: 3.0
   support_margin: 0.0
+  min_confidence: 0.3
 table_center: [0.3, 0.0, -0.025]
 table_size: [1.2, 0.9, 0.05]

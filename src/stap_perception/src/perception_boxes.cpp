@@ -42,6 +42,11 @@ void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
                           o.object.state.box_size});
     }
   }
+  // A rack whose tags the boxes on it hide still holds them up: its top height stays a hypothesis, without the
+  // footprint check (the silhouette's size tells the heights apart, 13 % at this camera's distance).
+  for (const TaggedObjectConfig& c : config_.objects) {
+    if (c.kind == "rack" && !result.find(c.name)) supports.push_back({c.name, c.resting_z, false, {}, {}});
+  }
   const BoxFitConfig& fc = config_.fit;
   for (const ColorBlob& blob : segment_boxes(bgr, config_)) {
     const BoxColorConfig* color = nullptr;
@@ -93,6 +98,16 @@ void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
                                  evidence});
       continue;
     }
+    const double confidence = best.inlier_fraction * std::min(1.0, best.coverage) * std::exp(-best.rms_px / 2.0);
+    if (confidence < fc.min_confidence) {
+      result.rejected.push_back({blob.name,
+                                 "low confidence " + std::to_string(confidence) + " < " + std::to_string(fc.min_confidence) +
+                                     ": the box is mostly hidden (" + std::to_string(blob.pixels) +
+                                     " pixels for a silhouette " + std::to_string(1.0 / std::max(1e-9, best.coverage)) +
+                                     " times larger) or does not fit",
+                                 evidence});
+      continue;
+    }
     PerceivedObject o;
     o.object.name = blob.name;
     o.object.kind = ObjectKind::kBox;
@@ -102,7 +117,7 @@ void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
     o.object.state = ObjectState::box_shaped(pose, size);
     o.support = best_support->name;
     o.evidence = evidence;
-    o.confidence = best.inlier_fraction * std::min(1.0, best.coverage) * std::exp(-best.rms_px / 2.0);
+    o.confidence = confidence;
     result.objects.push_back(o);
   }
 }

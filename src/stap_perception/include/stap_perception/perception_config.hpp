@@ -112,6 +112,7 @@ struct BoxFitConfig {
   double tipped_margin = 0.7;       ///< tipped if its fit cost is below this fraction of the upright one
   double max_residual = 3.0;        ///< RMS residual above which a box is rejected [px]
   double support_margin = 0.02;     ///< a box is on the rack when its centre is this far inside its top [m]
+  double min_confidence = 0.3;      ///< boxes below it are rejected (mostly hidden boxes fit badly)
 
   template <class Archive>
   void serialize(Archive& a) {
@@ -122,6 +123,7 @@ struct BoxFitConfig {
     a.field("tipped_margin", tipped_margin, "tipped cost ratio", Range{0.0, 1.0});
     a.field("max_residual", max_residual, "largest accepted RMS residual [px]", Range{0.1, 100.0});
     a.field("support_margin", support_margin, "rack top margin [m]", Range{-0.2, 0.2});
+    a.field("min_confidence", min_confidence, "least confidence of a reported box", Range{0.0, 1.0});
   }
 };
 
