@@ -43,17 +43,21 @@ start() {  # HOST LOG CMD...
 # The plan and its execution, every action and Q, without the times.
 plan_of() { grep -E '^(solve |plan:|executed:|  [0-9]+/[0-9]+ |task success)' "$1" | sed -E 's/[0-9.]+ (s|ms)\b/T/g'; }
 
+start_graph() {  # SIM_HOST SKILLS_HOST PLANNER_HOST LOG_PREFIX: the graph, waiting until every component is active
+  start "$1" "$4sim.log" sim_server_main --name sim
+  start "$2" "$4skills.log" skill_server_main --name skills --params "$out/params.yaml"
+  start "$3" "$4container.log" stap_container planner_server::PlannerServer=planner executive::Executive=executive \
+    --params "$out/params.yaml"
+  wait_for "$out/$4sim.log" "active: sim"; wait_for "$out/$4skills.log" "active: skills"
+  wait_for "$out/$4container.log" "active: planner executive"
+}
+
 # The reference: the same graph on one host (its own namespace, loopback profile).
 unshare -n sleep 600 & host_pid[0]=$!; pids+=($!)
 for h in 1 2 3; do unshare -n sleep 600 & host_pid[$h]=$!; pids+=($!); done
 sleep 0.3
 on 0 ip link set lo up
-start 0 one_sim.log sim_server_main --name sim
-start 0 one_skills.log skill_server_main --name skills --params "$out/params.yaml"
-start 0 one_container.log stap_container planner_server::PlannerServer=planner executive::Executive=executive \
-  --params "$out/params.yaml"
-wait_for "$out/one_sim.log" "active: sim"; wait_for "$out/one_skills.log" "active: skills"
-wait_for "$out/one_container.log" "active: planner executive"
+start_graph 0 0 0 one_
 # A first solve warms the graph (discovery of the services, the first rollouts); the second is timed and compared.
 on 0 stapctl solve hook_reach_1 --seed "$seed" > "$out/one_warm.log" 2>&1 || fail "the one-host solve"
 t0=$(date +%s.%N)
@@ -73,12 +77,7 @@ link() {  # A B: a veth pair between hosts A and B, veAB on A and veBA on B, add
 for h in 1 2 3; do on "$h" ip link set lo up; done
 link 1 2; link 1 3; link 2 3
 export STAP_DDS_PROFILES_FILE="$root/config/dds/lan.xml" STAP_DDS_PROFILE=stap_lan
-start 1 sim.log sim_server_main --name sim
-start 2 skills.log skill_server_main --name skills --params "$out/params.yaml"
-start 3 container.log stap_container planner_server::PlannerServer=planner executive::Executive=executive \
-  --params "$out/params.yaml"
-wait_for "$out/sim.log" "active: sim"; wait_for "$out/skills.log" "active: skills"
-wait_for "$out/container.log" "active: planner executive"
+start_graph 1 2 3 ""
 packets() { on "$1" ip -s link show "$2" | awk '/RX:/ {getline; rx = $2} /TX:/ {getline; tx = $2} END {print rx + tx}'; }
 on 1 stapctl list > "$out/list.log" 2>&1 || fail "stapctl list on host 1"
 on 1 stapctl solve hook_reach_1 --seed "$seed" > "$out/warm.log" 2>&1 || fail "the three-host solve"
