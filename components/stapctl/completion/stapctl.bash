@@ -68,7 +68,7 @@ _stapctl() {
     local options="--timeout --domain --help --version"
     case "$command" in
       echo) options+=" --count" ;;
-      solve) options+=" --seed --method --preset --budget --no-execute --open-loop --render --executive" ;;
+      solve) options+=" --problem --goal --pddl-domain --max-depth --max-skeletons --seed --method --preset --budget --no-execute --open-loop --render --executive" ;;
     esac
     mapfile -t COMPREPLY < <(compgen -W "$options" -- "$cur")
     return
