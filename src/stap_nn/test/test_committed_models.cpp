@@ -22,10 +22,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Model files: a manifest `<stem>.json` and its weights `<stem>.safetensors` side by side (other JSON under
+// models/, e.g. the evaluation summaries, is not a model).
 std::vector<fs::path> committed_files(const std::string& extension) {
   std::vector<fs::path> out;
   for (const auto& entry : fs::recursive_directory_iterator(STAP_SOURCE_MODELS_DIR)) {
-    if (entry.is_regular_file() && entry.path().extension() == extension) out.push_back(entry.path());
+    if (!entry.is_regular_file() || entry.path().extension() != extension) continue;
+    fs::path json = entry.path(), weights = entry.path();
+    json.replace_extension(".json");
+    weights.replace_extension(".safetensors");
+    if (fs::exists(json) && fs::exists(weights)) out.push_back(entry.path());
   }
   std::sort(out.begin(), out.end());
   return out;
