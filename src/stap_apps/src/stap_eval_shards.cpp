@@ -176,7 +176,8 @@ bool install_shard(const std::string& directory, const ShardWork& work, std::vec
     marker["skipped"].push_back({{"task", s.task}, {"method", s.method}, {"instance", s.instance}, {"reason", s.reason}});
   }
 
-  const fs::path target = fs::absolute(directory).lexically_normal();
+  fs::path target = fs::absolute(directory).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "out/s0/" as typed with completion
   const fs::path parent = target.parent_path();
   fs::create_directories(parent);
   const fs::path staging =

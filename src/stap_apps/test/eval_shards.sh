@@ -57,7 +57,7 @@ expect_refusal "shard corrupt is corrupt: episodes.csv has" s0 corrupt
 expect_refusal "shard incomplete is incomplete: no shard.json" s0 incomplete
 expect_refusal "shard gone is missing" s0 gone
 expect_refusal "in two shards: s1 and twice" s0 s1 twice
-"$stap_eval" shard --out s2 "${work[@]}" --instances 2 --first-instance 4 > s2.log 2>&1 || { cat s2.log; fail "shard 2"; }
+"$stap_eval" shard --out s2/ "${work[@]}" --instances 2 --first-instance 4 > s2.log 2>&1 || { cat s2.log; fail "shard 2"; }
 expect_refusal "no shard holds hook_reach_1/greedy instances 2-3 (a shard is missing)" s0 s2
 "$stap_eval" merge s0 s2 --out gaps --allow-gaps > /dev/null || fail "--allow-gaps refused a gap"
 
