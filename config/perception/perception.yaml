@@ -39,7 +39,7 @@ fit:
   min_pixels: 40
   open_kernel: 3
   residual_scale: 1.0
-  tipped_margin: 0.7
+  tipped_margin: 0.55
   max_residual: 3.0
   support_margin: 0.0
   min_confidence: 0.3

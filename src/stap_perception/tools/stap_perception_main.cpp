@@ -6,6 +6,7 @@
 //   stap_perception evaluate [--scenes 200]                        the accuracy figures on generated scenes
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -30,6 +31,12 @@ namespace {
 
 std::string or_default(const std::string& value, const char* name) {
   return value.empty() ? default_config_file(name) : value;
+}
+
+void write_image(const std::string& path, const cv::Mat& image) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  if (!cv::imwrite(path, image)) throw InvalidArgumentError("cannot write image '" + path + "'");
 }
 
 cv::Mat read_image(const std::string& path, int flags) {
@@ -76,7 +83,7 @@ int perceive(const CommonOptions& c, const std::string& image_path, const std::s
   const cv::Mat image = read_image(image_path, cv::IMREAD_COLOR);
   const PerceptionResult r = perception.perceive(image);
   print_result(r);
-  if (!overlay.empty()) cv::imwrite(overlay, draw_overlay(image, r));
+  if (!overlay.empty()) write_image(overlay, draw_overlay(image, r));
   return r.status == PerceptionStatus::kOk ? 0 : 1;
 }
 
@@ -88,8 +95,8 @@ int render(const CommonOptions& c, const std::string& task, std::uint64_t seed, 
   const SyntheticCamera synthetic(camera, config);
   const SyntheticView view = synthetic.render(scene.snapshot, clean ? NoiseModel::none() : NoiseModel{}, seed);
   const std::string stem = out + "/" + task + "_seed" + std::to_string(seed);
-  cv::imwrite(stem + ".png", view.image);
-  cv::imwrite(stem + "_labels.png", view.labels);
+  write_image(stem + ".png", view.image);
+  write_image(stem + "_labels.png", view.labels);
   std::printf("%s.png, %s_labels.png (labels: 1 table", stem.c_str(), stem.c_str());
   for (const ObjectTruth& t : view.objects) {
     if (t.label > 1) std::printf(", %d %s", t.label, t.name.c_str());
@@ -98,7 +105,7 @@ int render(const CommonOptions& c, const std::string& task, std::uint64_t seed, 
   Perception perception(view.believed_camera, config);
   const PerceptionResult r = perception.perceive(view.image);
   print_result(r);
-  cv::imwrite(stem + "_overlay.png", draw_overlay(view.image, r));
+  write_image(stem + "_overlay.png", draw_overlay(view.image, r));
   return 0;
 }
 
