@@ -18,8 +18,9 @@ PACKAGES=(
   python3-colcon-library-path python3-colcon-recursive-crawl python3-colcon-bash python3-colcon-package-information
   # DDS: Fast DDS 2.9, its IDL compiler (Java) and tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  # Cyclone DDS (C library and idlc): the tests' client of another vendor; openssl: the DDS Security keystore
-  cyclonedds-dev cyclonedds-tools openssl
+  # Cyclone DDS (C library and idlc): the tests' client of another vendor; openssl: the DDS Security keystore;
+  # tcpdump: the test that secured payloads are not on the wire in plain text
+  cyclonedds-dev cyclonedds-tools openssl tcpdump
   # libraries
   libeigen3-dev libyaml-cpp-dev libode-dev libopencv-dev libapriltag-dev nlohmann-json3-dev libcli11-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev

@@ -16,7 +16,7 @@ set(PROFILE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../config/dds)
 stap_add_library(stap_dds
   SOURCES src/participant.cpp src/qos.cpp src/names.cpp src/service_status.cpp src/client_id.cpp
           src/parameters.cpp src/component.cpp src/component_registry.cpp src/component_main.cpp
-          src/reply_gate.cpp
+          src/reply_gate.cpp src/security.cpp
   PUBLIC_DEPS stap_interfaces::stap_interfaces stap_core::stap_core stap_cli::stap_cli fastrtps Threads::Threads
     ${CMAKE_DL_LIBS}
   PCH ${STAP_PCH_DDS})
@@ -24,6 +24,7 @@ target_compile_definitions(stap_dds PRIVATE
   STAP_DDS_INSTALLED_PROFILES_FILE="${CMAKE_INSTALL_PREFIX}/share/stap_dds/dds/loopback.xml"
   STAP_DDS_SOURCE_PROFILES_FILE="${PROFILE_DIR}/loopback.xml")
 install(FILES ${PROFILE_DIR}/loopback.xml ${PROFILE_DIR}/lan.xml ${PROFILE_DIR}/cyclone_loopback.xml
+  ${PROFILE_DIR}/loopback_udp.xml
   DESTINATION share/stap_dds/dds)
 
 stap_add_executable(stap_container SOURCES src/container_main.cpp LIBS stap_dds)
@@ -61,6 +62,15 @@ if(BUILD_TESTING)
   add_test(NAME cyclone_single_shot
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/in_loopback_namespace.sh $<TARGET_FILE:test_cyclone_client>)
   set_tests_properties(cyclone_single_shot PROPERTIES TIMEOUT 240)
+
+  # DDS Security with keystores from launch_scripts/security.sh (openssl); the wire check captures with tcpdump.
+  add_executable(test_security test/test_security.cpp)
+  target_link_libraries(test_security PRIVATE stap_dds GTest::gtest GTest::gtest_main)
+  _stap_apply_flags(test_security)
+  target_compile_definitions(test_security PRIVATE
+    STAP_SECURITY_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_scripts/security.sh"
+    STAP_UDP_PROFILES="${PROFILE_DIR}/loopback_udp.xml")
+  gtest_discover_tests(test_security DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
 endif()
 
 stap_add_benchmark(bench_service_round_trip SOURCES bench/bench_service_round_trip.cpp LIBS stap_dds)

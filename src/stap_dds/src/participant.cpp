@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "stap_dds/errors.hpp"
+#include "stap_dds/security.hpp"
 
 namespace stap::dds {
 
@@ -67,6 +68,13 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
     throw DdsError("DDS profile '" + profile + "' not found in '" + file + "'");
   }
   qos.name(name_);
+  std::string keystore = options.security_directory.empty() ? environment("STAP_DDS_SECURITY")
+                                                              : options.security_directory;
+  if (!keystore.empty()) {
+    std::string identity = options.identity.empty() ? environment("STAP_DDS_IDENTITY") : options.identity;
+    if (identity.empty()) identity = name_;
+    enable_security(qos, security_files(keystore, identity));
+  }
   // The listener is for discovery only: with DATA_ON_READERS enabled on it, DDS would route every sample there
   // instead of to the readers' own listeners.
   participant_ = factory->create_participant(domain_id_, qos, options.listener,

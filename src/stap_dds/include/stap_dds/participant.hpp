@@ -24,6 +24,10 @@ struct ParticipantOptions {
   std::string profiles_file;
   /// Participant profile inside that file; empty means "from STAP_DDS_PROFILE, else stap_loopback".
   std::string profile;
+  /// DDS Security keystore (launch_scripts/security.sh); empty means "from STAP_DDS_SECURITY, else unsecured".
+  std::string security_directory;
+  /// The keystore identity to use; empty means "from STAP_DDS_IDENTITY, else the participant name".
+  std::string identity;
   /// Optional listener for discovery events, installed at creation so that no early event is missed.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
