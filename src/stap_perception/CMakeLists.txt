@@ -12,7 +12,7 @@ find_package(stap_sim REQUIRED)
 find_package(stap_cli REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(apriltag REQUIRED)
 
 # Small translation units: OpenCV headers are slow to parse on this machine.
