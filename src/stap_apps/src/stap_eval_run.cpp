@@ -37,7 +37,7 @@ struct Options {
   std::string out;
   EvalWorkOptions work;
   int workers = 2;
-  int shard_size = 10;
+  int shard_size = 0;  ///< 0: auto (shard_size_for)
 };
 
 struct PlannedShard {
@@ -95,6 +95,12 @@ std::set<EpisodeKey> done_episodes(const fs::path& shards, const std::string& pr
   return done;
 }
 
+// Up to 10 instances a shard, fewer when that would leave a worker idle on a small run (2 shards per worker).
+int shard_size_for(const Options& o) {
+  if (o.shard_size > 0) return o.shard_size;
+  return std::max(1, std::min(10, o.work.instances / (2 * o.workers)));
+}
+
 // Block by block of --shard-size instances, every (task, method): an interrupted run has every pair equally far
 // along. Within a block the instances not yet done make one shard per contiguous run.
 std::vector<PlannedShard> plan_shards(const Options& o, const std::vector<std::string>& tasks,
@@ -102,8 +108,9 @@ std::vector<PlannedShard> plan_shards(const Options& o, const std::vector<std::s
                                       const std::set<EpisodeKey>& done, const fs::path& shards) {
   std::vector<PlannedShard> planned;
   const int end = o.work.first_instance + o.work.instances;
-  for (int block = o.work.first_instance; block < end; block += o.shard_size) {
-    const int block_end = std::min(end, block + o.shard_size);
+  const int size = shard_size_for(o);
+  for (int block = o.work.first_instance; block < end; block += size) {
+    const int block_end = std::min(end, block + size);
     for (const std::string& t : tasks) {
       for (const std::string& m : methods) {
         for (int i = block; i < block_end; ++i) {
@@ -188,7 +195,9 @@ void add_eval_run_command(cli::Command& program) {
   c.out(o->out, "evaluation directory (created; shards in DIR/shards/)").required();
   add_eval_work_options(c, o->work, "instances per task and method (the reference: 100)");
   c.option("--workers", o->workers, "worker processes").range(1, 64);
-  c.option("--shard-size", o->shard_size, "instances per shard (the unit of resume)").range(1, 1000000);
+  c.option("--shard-size", o->shard_size,
+           "instances per shard, the unit of resume (0: up to 10, fewer when a worker would have under 2 shards)")
+      .range(0, 1000000);
   c.footer(kAbout);
   c.action([o, command = &c] { return eval_run(*o, command->command_line()); });
 }
