@@ -21,6 +21,9 @@ if(BUILD_TESTING)
   # A Cyclone DDS client of executive/solve: one request, sent once, in a private network namespace.
   add_test(NAME cyclone_client_of_solve COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_cyclone_solve.sh ${ROOT})
   set_tests_properties(cyclone_client_of_solve PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=94")
+  # The demo through a secured graph (DDS Security: keystore from launch_scripts/security.sh).
+  add_test(NAME secure_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_secure_demo.sh ${ROOT})
+  set_tests_properties(secure_demo PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=95")
   # Task and motion planning from stapctl: a TAMP problem, a goal, bad PDDL, an unsolvable goal.
   add_test(NAME goal_solve_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_goal_solve.sh ${ROOT})
   set_tests_properties(goal_solve_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=97")
