@@ -12,7 +12,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
-set(IDL_NAMES Common Component Diagnostics World Simulator Planner Motion Skills TaskPlanner SolveV2)
+set(IDL_NAMES Common Component Diagnostics World Simulator Planner Motion Skills TaskPlanner SolveV2 Perception)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/stap_interfaces/msg)
 set(CODEC_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/stap_interfaces)
 
