@@ -27,6 +27,9 @@ if(BUILD_TESTING)
   # Task and motion planning from stapctl: a TAMP problem, a goal, bad PDDL, an unsolvable goal.
   add_test(NAME goal_solve_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_goal_solve.sh ${ROOT})
   set_tests_properties(goal_solve_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=97")
+  # perception_server from stapctl: an image directory with a good view and bad frames, a bad camera file.
+  add_test(NAME perception_server_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_perception_server.sh ${ROOT})
+  set_tests_properties(perception_server_from_stapctl PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=96")
   # Long jobs killed with SIGKILL at random points and re-run end exactly as uninterrupted runs (no DDS).
   add_test(NAME resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resume_after_kill.sh ${ROOT})
   set_tests_properties(resume_after_kill PROPERTIES TIMEOUT 400)

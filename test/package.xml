@@ -15,6 +15,8 @@
   <test_depend>executive</test_depend>
   <test_depend>task_planner_server</test_depend>
   <test_depend>motion_server</test_depend>
+  <test_depend>perception_server</test_depend>
+  <test_depend>stap_perception</test_depend>
   <test_depend>stap_render</test_depend>
   <test_depend>stap_apps</test_depend>
   <export><build_type>cmake</build_type></export>
