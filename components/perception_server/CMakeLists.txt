@@ -15,8 +15,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 stap_add_library(perception_server_components
   SOURCES src/conversions.cpp src/image_source.cpp src/perception_service.cpp src/perception_server.cpp
+          src/perceived_task.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_perception::stap_perception sim_server::sim_server_components opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_videoio
+  PRIVATE_DEPS stap_perception::stap_perception_synthetic opencv_imgproc opencv_imgcodecs opencv_videoio
   PCH ${STAP_PCH_DDS})
 target_compile_definitions(perception_server_components PRIVATE
   PERCEPTION_SOURCE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/perception")
@@ -25,7 +26,7 @@ stap_add_executable(perception_server_main SOURCES src/perception_server_main.cp
 
 include(CTest)
 stap_add_gtests(SOURCES test/test_conversions.cpp test/test_image_source.cpp test/test_perception_service.cpp
-                        test/test_perception_server.cpp
+                        test/test_perception_server.cpp test/test_perceived_task.cpp
                 LIBS perception_server_components stap_perception::stap_perception_synthetic stap_sim::stap_sim
                      opencv_imgproc opencv_imgcodecs opencv_videoio
                 TIMEOUT 120
