@@ -24,6 +24,10 @@ if(BUILD_TESTING)
   # The demo through a secured graph (DDS Security: keystore from launch_scripts/security.sh).
   add_test(NAME secure_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_secure_demo.sh ${ROOT})
   set_tests_properties(secure_demo PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=95")
+  # Permissions derived from the components (stapctl topics --component): equal to the live graph's topics,
+  # the call goes through, a missing topic is denied.
+  add_test(NAME derived_permissions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_derived_permissions.sh ${ROOT})
+  set_tests_properties(derived_permissions PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=99;STAP_TOPICS_DOMAIN=199")
   # Task and motion planning from stapctl: a TAMP problem, a goal, bad PDDL, an unsolvable goal.
   add_test(NAME goal_solve_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_goal_solve.sh ${ROOT})
   set_tests_properties(goal_solve_from_stapctl PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=97")

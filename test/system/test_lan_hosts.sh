@@ -76,6 +76,13 @@ link() {  # A B: a veth pair between hosts A and B, veAB on A and veBA on B, add
 }
 for h in 1 2 3; do on "$h" ip link set lo up; done
 link 1 2; link 1 3; link 2 3
+# A veth end gets its carrier a moment after both ends are up (the kernel's link watch, slower on a loaded
+# machine), and Fast DDS lists the usable interfaces once, when a participant is created: a component started
+# before then never uses that link. So every end must report carrier first.
+links_up() { local v; for v in "1 12" "1 13" "2 21" "2 23" "3 31" "3 32"; do set -- $v
+               on "$1" ip -o link show dev "ve$2" | grep -q 'state UP' || return 1; done; }
+for _ in $(seq 100); do links_up && break; sleep 0.1; done
+links_up || fail "the veth links did not come up within 10 s"
 export STAP_DDS_PROFILES_FILE="$root/config/dds/lan.xml" STAP_DDS_PROFILE=stap_lan
 start_graph 1 2 3 ""
 packets() { on "$1" ip -s link show "$2" | awk '/RX:/ {getline; rx = $2} /TX:/ {getline; tx = $2} END {print rx + tx}'; }

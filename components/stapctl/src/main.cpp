@@ -2,6 +2,9 @@
 //
 //   stapctl list                                  live components, their type, lifecycle state and services
 //   stapctl topics                                every topic of the graph with its type
+//   stapctl topics --component TYPE[=NAME]... [--params FILE]
+//                                                 the topics those components publish and subscribe, read from
+//                                                 the components themselves (component_topics.hpp)
 //   stapctl echo TOPIC [--count N]                print samples of a topic as YAML
 //   stapctl call SERVICE [YAML]                   call a service with a YAML request, print the reply
 //   stapctl param get COMPONENT [NAME]            print parameters
@@ -32,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "component_topics.hpp"
 #include "generic_endpoint.hpp"
 #include "stap_cli/this_build.hpp"
 #include "graph.hpp"
@@ -54,6 +58,8 @@ struct Options {
   int domain_id = 0;
   int count = 0;  // echo: 0 = until interrupted
   std::string topic, service, request_yaml, component, parameter, value, transition;
+  std::vector<std::string> topic_components;  // topics --component
+  std::string parameter_file;                 // topics --params
   stapctl::SolveOptions solve;
 };
 
@@ -118,6 +124,12 @@ int list_components(const Options& options) {
 }
 
 int list_topics(const Options& options) {
+  if (!options.topic_components.empty()) {
+    const auto topics = stapctl::component_topics(options.topic_components, options.parameter_file, options.domain_id);
+    for (const auto& t : topics.publish) std::cout << "publish " << t << "\n";
+    for (const auto& t : topics.subscribe) std::cout << "subscribe " << t << "\n";
+    return 0;
+  }
   stapctl::Graph graph(options.domain_id);
   std::this_thread::sleep_for(std::min(options.timeout, std::chrono::milliseconds(1500)));
   const auto topics = graph.topics();
@@ -309,7 +321,17 @@ void add_commands(stap::cli::Program& program, Options& o) {
   };
   program.subcommand("list", "live components: type, state, pid, uptime, requests served, services")
       .action(with(list_components));
-  program.subcommand("topics", "every topic of the graph with its type, writers and readers").action(with(list_topics));
+  Command& topics = program.subcommand("topics", "every topic of the graph with its type, writers and readers");
+  topics.option("--component", o.topic_components,
+                "instead: the topics this component publishes and subscribes (package::Class[=NAME], repeatable)")
+      .value_name("TYPE");
+  topics.params(o.parameter_file);
+  topics.footer(
+      "With --component the components are created and configured (not activated) on a participant of --domain,\n"
+      "and every topic of their writers and readers is printed as 'publish TOPIC' or 'subscribe TOPIC'; the\n"
+      "services they call (parameters named *_service) as patterns. launch_scripts/security.sh derives\n"
+      "permissions from this.");
+  topics.action(with(list_topics));
 
   Command& echo_command = program.subcommand("echo", "print samples of a topic as YAML");
   echo_command.option("TOPIC", o.topic, "topic name (component_status, sim/world_state, or rt/stap/...)").required();
