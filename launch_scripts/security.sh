@@ -23,7 +23,7 @@
 set -euo pipefail
 
 die() { printf '[security.sh] error: %s\n' "$*" >&2; exit 1; }
-usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
 # The demo graph's participants: kind (component | identity), name, and the component types or the
 # serves/calls of a program (stapctl calls everything and echoes any topic).
@@ -188,8 +188,11 @@ create_keystore() {
   done
   [ "${#identities[@]}" -gt 0 ] || mapfile -t identities < <(default_identities)
   [ ! -e "$dir/ca.key.pem" ] || die "$dir already holds a keystore"
+  [ -e "$dir" ] || created="$dir"
   mkdir -p "$dir"
   dir="$(cd "$dir" && pwd)"
+  # A keystore is whole or absent: a failure (a component that does not configure) leaves none behind.
+  trap '[ "${keystore_written:-}" = 1 ] || { [ -n "${created:-}" ] && rm -rf "$dir"; } || rm -f "$dir/ca.key.pem"' EXIT
   openssl ecparam -name prime256v1 -genkey -noout -out "$dir/ca.key.pem" 2>/dev/null
   openssl req -x509 -new -key "$dir/ca.key.pem" -subj "/CN=STAP DDS CA" -days 3650 -sha256 \
     -out "$dir/ca.cert.pem" 2>/dev/null || die "could not create the CA"
@@ -217,6 +220,7 @@ YAML
     create_identity "$dir" "$name"
   done
   [ -n "${STAP_SECURITY_PARAMS:-}" ] || rm -f "$params"
+  keystore_written=1
   printf '[security.sh] keystore %s: CA, governance, %d identities (%s)\n' "$dir" "${#identities[@]}" \
     "$(ls "$dir/identities" | tr '\n' ' ' | sed 's/ $//')"
 }
