@@ -11,12 +11,18 @@ find_package(stap_symbolic REQUIRED)
 find_package(stap_sim REQUIRED)
 find_package(sim_server REQUIRED)
 
-stap_add_library(task_planner_server_components
-  SOURCES src/pddl_files.cpp src/scene_problem.cpp src/enumeration_service.cpp src/task_planner_server.cpp
-  PUBLIC_DEPS stap_dds::stap_dds stap_symbolic::stap_symbolic stap_sim::stap_sim sim_server::sim_server_components
-  PCH ${STAP_PCH_DDS})
-target_compile_definitions(task_planner_server_components PRIVATE
+# The DDS-free part (config/pddl's files by name, a scene as a PDDL problem): stap_eval's TAMP evaluation
+# links it without the graph.
+stap_add_library(task_planner_server_pddl
+  SOURCES src/pddl_files.cpp src/scene_problem.cpp
+  PUBLIC_DEPS stap_symbolic::stap_symbolic stap_sim::stap_sim)
+target_compile_definitions(task_planner_server_pddl PRIVATE
   TASK_PLANNER_SOURCE_PDDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../config/pddl")
+stap_add_library(task_planner_server_components
+  SOURCES src/enumeration_service.cpp src/task_planner_server.cpp
+  PUBLIC_DEPS task_planner_server_pddl stap_dds::stap_dds stap_symbolic::stap_symbolic stap_sim::stap_sim
+    sim_server::sim_server_components
+  PCH ${STAP_PCH_DDS})
 stap_add_executable(task_planner_server_main SOURCES src/task_planner_server_main.cpp
   LIBS -Wl,--no-as-needed task_planner_server_components -Wl,--as-needed)
 

@@ -12,6 +12,8 @@ find_package(stap_nn REQUIRED)
 find_package(stap_planning REQUIRED)
 find_package(stap_data REQUIRED)
 find_package(stap_cli REQUIRED)
+find_package(stap_symbolic REQUIRED)
+find_package(task_planner_server REQUIRED)  # its DDS-free task_planner_server_pddl only (the TAMP evaluation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # stap_sim: `stap_sim sample ...` (scene generation), `stap_sim run ...` (execute and render a task).
@@ -29,12 +31,13 @@ stap_add_executable(stap_train
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
 # stap_eval: `stap_eval run ...` (planners on tasks, resumable, parallel shards), `stap_eval shard|merge` (batch
-# engines), `stap_eval report DIR`.
+# engines), `stap_eval report DIR`, `stap_eval tamp` (the TAMP evaluation).
 stap_add_executable(stap_eval
   SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp src/process_pool.cpp
     src/evaluation_charts.cpp src/progress_bar.cpp src/stap_eval_options.cpp src/stap_eval_shards.cpp
     src/stap_eval_shard_runner.cpp src/stap_eval_shard.cpp src/stap_eval_merge.cpp
-  LIBS stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
+    src/stap_eval_tamp.cpp src/tamp_evaluation.cpp src/tamp_report.cpp
+  LIBS task_planner_server::task_planner_server_pddl stap_symbolic::stap_symbolic stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
     opencv_imgproc
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)
 
@@ -75,6 +78,11 @@ if(BUILD_TESTING)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_smoke.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_out
       ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
   set_tests_properties(stap_eval_smoke PROPERTIES TIMEOUT 300)
+  # The TAMP evaluation on one instance: the row, the report, resume, a second shard, bad usage.
+  add_test(NAME stap_eval_tamp
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_tamp.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_tamp_out
+      ${CMAKE_CURRENT_SOURCE_DIR}/../../models)
+  set_tests_properties(stap_eval_tamp PROPERTIES TIMEOUT 180)
   # Evaluation shards: 2 shards + merge equal stap_eval run; idempotent, concurrent-safe; bad shards named.
   add_test(NAME stap_eval_shards
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/eval_shards.sh $<TARGET_FILE:stap_eval> ${CMAKE_CURRENT_BINARY_DIR}/eval_shards_out

@@ -13,5 +13,7 @@
   <depend>stap_nn</depend>
   <depend>stap_planning</depend>
   <depend>stap_data</depend>
+  <depend>stap_symbolic</depend>
+  <depend>task_planner_server</depend>
   <export><build_type>cmake</build_type></export>
 </package>

@@ -15,5 +15,7 @@ void add_eval_shard_command(cli::Command& program);
 void add_eval_merge_command(cli::Command& program);
 /// `stap_eval report DIR`: summary CSV, markdown table and bar charts from DIR's episode rows.
 void add_eval_report_command(cli::Command& program);
+/// `stap_eval tamp --out DIR`: TAMP problems from their goals (tamp_evaluation.hpp), resumable, sharded by files.
+void add_eval_tamp_command(cli::Command& program);
 
 }  // namespace stap::apps

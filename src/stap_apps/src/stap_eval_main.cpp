@@ -10,5 +10,6 @@ int main(int argc, char** argv) {
   stap::apps::add_eval_shard_command(program);
   stap::apps::add_eval_merge_command(program);
   stap::apps::add_eval_report_command(program);
+  stap::apps::add_eval_tamp_command(program);
   return program.run(argc, argv);
 }
