@@ -47,7 +47,7 @@ _stapctl() {
   for ((i = 1; i < COMP_CWORD; i++)); do
     word="${COMP_WORDS[i]}"
     case "$word" in
-      --timeout | --domain | --count | --seed | --method | --preset | --budget | --render | --executive) ((i++)) ;;
+      --timeout | --domain | --count | --seed | --method | --preset | --budget | --render | --executive | --component | --params) ((i++)) ;;
       -*) ;;
       *)
         if [ -z "$command" ]; then
@@ -63,11 +63,14 @@ _stapctl() {
   case "$prev" in
     --timeout | --domain | --count | --seed | --budget | --method | --preset | --executive) return ;;
     --render) mapfile -t COMPREPLY < <(compgen -d -- "$cur"); return ;;
+    --params) mapfile -t COMPREPLY < <(compgen -f -- "$cur"); return ;;
+    --component) return ;;
   esac
   if [[ "$cur" == -* ]]; then
     local options="--timeout --domain --help --version"
     case "$command" in
       echo) options+=" --count" ;;
+      topics) options+=" --component --params" ;;
       solve) options+=" --problem --goal --pddl-domain --max-depth --max-skeletons --seed --method --preset --budget --no-execute --open-loop --render --executive" ;;
     esac
     mapfile -t COMPREPLY < <(compgen -W "$options" -- "$cur")
