@@ -34,6 +34,10 @@ if(BUILD_TESTING)
   # perception_server from stapctl: an image directory with a good view and bad frames, a bad camera file.
   add_test(NAME perception_server_from_stapctl COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_perception_server.sh ${ROOT})
   set_tests_properties(perception_server_from_stapctl PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=96")
+  # Planning from perception (launch_scripts/perception_demo.sh): the camera renders the simulator, perception
+  # reads it back, the executive plans from that; every object within 10 mm, views and overlays written.
+  add_test(NAME perception_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_perception_demo.sh ${ROOT})
+  set_tests_properties(perception_demo PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=149")
   # Long jobs killed with SIGKILL at random points and re-run end exactly as uninterrupted runs (no DDS).
   add_test(NAME resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resume_after_kill.sh ${ROOT})
   set_tests_properties(resume_after_kill PROPERTIES TIMEOUT 400)

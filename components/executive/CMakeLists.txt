@@ -12,13 +12,14 @@ find_package(stap_render REQUIRED)
 find_package(sim_server REQUIRED)
 find_package(planner_server REQUIRED)
 find_package(task_planner_server REQUIRED)
+find_package(perception_server REQUIRED)
 
 stap_add_library(executive_components
   SOURCES src/sim_server_task.cpp src/remote_planner.cpp src/solve_support.cpp src/candidates.cpp src/executive.cpp
-          src/solve_v2.cpp
+          src/solve_v2.cpp src/perception_source.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_planning::stap_planning stap_render::stap_render
               sim_server::sim_server_components planner_server::planner_server_components
-              task_planner_server::task_planner_server_components
+              task_planner_server::task_planner_server_components perception_server::perception_server_components
   PCH ${STAP_PCH_DDS} <Eigen/Dense> <nlohmann/json.hpp>)
 stap_add_executable(executive_main SOURCES src/executive_main.cpp
   LIBS -Wl,--no-as-needed executive_components -Wl,--as-needed)
@@ -32,4 +33,5 @@ if(BUILD_TESTING)
   endforeach()
 endif()
 
-stap_install_package(DEPENDENCIES stap_dds stap_planning stap_render sim_server planner_server task_planner_server)
+stap_install_package(DEPENDENCIES stap_dds stap_planning stap_render sim_server planner_server task_planner_server
+                     perception_server)

@@ -14,6 +14,7 @@
   <depend>sim_server</depend>
   <depend>planner_server</depend>
   <depend>task_planner_server</depend>
+  <depend>perception_server</depend>
   <test_depend>gtest</test_depend>
   <test_depend>skill_server</test_depend>
   <export><build_type>cmake</build_type></export>

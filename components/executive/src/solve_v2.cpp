@@ -11,6 +11,7 @@
 #include "executive/executive.hpp"
 #include "executive/remote_planner.hpp"
 #include "executive/sim_server_task.hpp"
+#include "perception_source.hpp"
 #include "planner_server/conversions.hpp"
 #include "sim_server/conversions.hpp"
 #include "solve_support.hpp"
@@ -81,11 +82,6 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   const std::lock_guard<std::mutex> one_at_a_time(solving_);
   const planner_server::CancellableRun::Scope running(run_);
 
-  if (request.initial_state_source() == msg::INITIAL_STATE_PERCEPTION) {
-    throw stap::FailedPreconditionError(
-        "initial_state_source INITIAL_STATE_PERCEPTION: this executive takes the initial state from sim_server "
-        "only (no perception_server is wired in yet)");
-  }
   const RemotePlanner::Options planner_options = checked_planner_options(
       config, request.method(), request.preset(), request.sample_budget(), request.timeout_s());
   const Goal goal = checked_goal(request, config);
@@ -107,6 +103,14 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   } else {
     start = sim.snapshot();
   }
+
+  // From perception: plan from what the camera sees and observe through it; sim_server executes.
+  std::optional<perception_server::PerceivedTask> perceived;
+  if (request.initial_state_source() == msg::INITIAL_STATE_PERCEPTION) {
+    perceived.emplace(participant(), sim, perception_options(config, request));
+    start = perceived->observe(start);
+  }
+  stap::TaskSimulator& observed = perceived ? static_cast<stap::TaskSimulator&>(*perceived) : sim;
 
   msg::SolveReplyV2 reply;
   fill_reply_head(reply, request, planner_options, start);
@@ -231,7 +235,7 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   options.closed_loop = !request.open_loop();
   options.seed = request.seed();
   const planning::EpisodeResult episode = planning::execute_skeleton(
-      sim, signatures, from_winner, steps[c], options, run_.flag(), step_progress,
+      observed, signatures, from_winner, steps[c], options, run_.flag(), step_progress,
       [&](const planning::ExecutedStep&) { ++step_index; });
   fill_reply_episode(reply, episode);
   reply.solve_status(episode_status(episode.cancelled, episode.success()));

@@ -1,8 +1,8 @@
 // The executive's solve_v2 over DDS with sim_server, planner_server (skills in-process, the shipped models)
 // and task_planner_server: a TAMP problem gives one candidate per skeleton with its predicted success and the
 // best one chosen; a goal over a task's scene is solved and executed; greedy plans only the first skeleton;
-// bad PDDL, an unknown object and the perception source are refused; an unsolvable goal is NOT_FOUND with
-// SOLVE_STATUS_NO_SKELETON. Domains 128-129 belong to this file.
+// bad PDDL, an unknown object and the perception source without a perception_server are refused; an
+// unsolvable goal is NOT_FOUND with SOLVE_STATUS_NO_SKELETON. Domains 128-129 belong to this file.
 
 #include <gtest/gtest.h>
 
@@ -160,9 +160,11 @@ TEST(ExecutiveGoal, GoalOverATaskSceneIsExecutedAndBadGoalsAreRefused) {
   }
   request = {};
   request.problem("hook_reach_tamp");
-  request.initial_state_source(msg::INITIAL_STATE_PERCEPTION);
+  request.initial_state_source(msg::INITIAL_STATE_PERCEPTION);  // no perception_server in this graph
   reply = solve.call(request, {60s, 1s});
   EXPECT_EQ(reply.status().code(), msg::STATUS_FAILED_PRECONDITION) << reply.status().message();
+  EXPECT_NE(reply.status().message().find("no perception_server 'perception'"), std::string::npos)
+      << reply.status().message();
   request.initial_state_source(msg::INITIAL_STATE_SIMULATOR);
   request.problem("no_such_problem");
   reply = solve.call(request, {60s, 1s});

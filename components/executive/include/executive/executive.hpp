@@ -25,6 +25,11 @@ struct ExecutiveConfig {
   std::string task_planner_service = "task_planner";  ///< the task_planner_server's name (solve_v2 goals)
   double task_planning_call_timeout_s = 120.0;        ///< the enumerate call of a goal
   std::string pddl_dir;                     ///< TAMP problems; "" = STAP_PDDL_DIR, then the installed config/pddl
+  // initial_state_source INITIAL_STATE_PERCEPTION (perception_source.hpp):
+  std::string perception_service = "perception";  ///< the perception_server's name
+  std::string perception_camera = "synthetic";    ///< synthetic: render sim_server's world; source: the server's frames
+  bool perception_noise = true;                   ///< the synthetic camera's noise model
+  double perception_call_timeout_s = 30.0;
 
   template <class Archive>
   void serialize(Archive& a) {
@@ -42,6 +47,13 @@ struct ExecutiveConfig {
     a.field("task_planning_call_timeout_s", task_planning_call_timeout_s, "timeout of the enumerate call of a goal",
             Range{0.1, 3600});
     a.field("pddl_dir", pddl_dir, "TAMP problem directory; empty: STAP_PDDL_DIR, then the installed config/pddl");
+    a.field("perception_service", perception_service, "component name of the perception_server");
+    a.field("perception_camera", perception_camera,
+            "synthetic: the camera renders sim_server's world; source: perception_server's own frames (a real cell)",
+            stap::config::Choices{"synthetic", "source"});
+    a.field("perception_noise", perception_noise, "the synthetic camera's noise model (off: exact images)");
+    a.field("perception_call_timeout_s", perception_call_timeout_s, "timeout of every perceive call",
+            Range{0.1, 3600});
   }
 };
 

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Planning from perception: the planning graph plus perception_server, and a task solved from what the camera
+# sees (executive/solve_v2 with initial_state_source INITIAL_STATE_PERCEPTION). sim_server's true world is
+# rendered by the synthetic camera (noise model on) before planning and after every executed step,
+# perception_server reads it back, the planner plans from that, sim_server executes.
+#
+#   launch_scripts/perception_demo.sh [--task T] [--seed N] [--out DIR] [--compare]
+#
+# Prints the initial scene as perceived against the true one, every executed step and the outcome; --compare
+# also solves the same task and seed from the simulator's true state. DIR (default out/perception_demo) gets the
+# camera views T_seedN_camera_view<k>.png, their overlays T_seedN_camera_overlay<k>.png and the frames of the
+# executed plan (those of the --compare solve in DIR/from_truth).
+set -euo pipefail
+. "$(dirname "$0")/common.sh"
+
+task=hook_reach_1
+seed=0
+out="out/perception_demo"
+compare=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --task) task="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --compare) compare=1; shift ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    *) echo "perception_demo.sh: unknown option '$1' (--task T, --seed N, --out DIR, --compare)" >&2; exit 2 ;;
+  esac
+done
+[[ "$seed" =~ ^[0-9]+$ ]] || { echo "perception_demo.sh: --seed wants a non-negative integer, got '$seed'" >&2; exit 2; }
+stap_source_workspace
+. "$(dirname "$0")/planning_graph.sh"
+
+export STAP_DOMAIN_ID="${STAP_DOMAIN_ID:-0}"
+work="$(mktemp -d)"
+perception=""
+trap '[ -n "$perception" ] && kill -INT "$perception" 2>/dev/null; planning_graph_kill; rm -rf "$work"' EXIT
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"  # the executive and perception_server write there: an absolute path
+
+started=$SECONDS
+log "starting the planning graph and perception_server on DDS domain $STAP_DOMAIN_ID"
+planning_graph_start "$work"
+perception_server_main --name perception >"$work/perception.log" 2>&1 &
+perception=$!
+planning_graph_wait_for_line "$work/perception.log" "active: perception" 30
+
+solve() {  # solve SOURCE FILE DIR
+  stapctl --timeout 600 call executive/solve_v2 \
+    "{task: $task, seed: $seed, initial_state_source: $1, render_directory: '$3'}" >"$2" ||
+    { grep -A2 '^status:' "$2" >&2; die "solve_v2 ($1) failed"; }
+}
+log "solving $task seed $seed from perception"
+solve INITIAL_STATE_PERCEPTION "$work/perceived.yaml" "$out"
+summary=("$work/perceived.yaml" "$work/truth.yaml")
+if [ "$compare" = 1 ]; then
+  log "solving $task seed $seed from the true state"
+  solve INITIAL_STATE_SIMULATOR "$work/from_truth.yaml" "$out/from_truth"
+  summary+=("$work/from_truth.yaml")
+fi
+stapctl --timeout 60 call sim/reset "{task: $task, seed: $seed}" >"$work/truth.yaml" || die "sim/reset for the true scene"
+"$STAP_ROOT/launch_scripts/perception_summary.py" "${summary[@]}"
+log "camera views: $(find "$out" -name "${task}_seed${seed}_camera_view*.png" | wc -l), overlays: $(find "$out" -name "${task}_seed${seed}_camera_overlay*.png" | wc -l), in $out"
+
+log "shutting the graph down (SIGINT)"
+kill -INT "$perception"
+wait "$perception" || die "perception_server exited with an error"
+perception=""
+status=0
+planning_graph_stop || status=$?
+[ "$status" -eq 0 ] || die "a component exited with status $status"
+log "perception demo finished in $((SECONDS - started)) s"
