@@ -5,6 +5,7 @@
 #include "stap_core/errors.hpp"
 #include "stap_core/policy_state.hpp"
 #include "stap_data/dataset_action.hpp"
+#include "stap_sim/action_vector.hpp"
 #include "stap_nn/random.hpp"
 
 namespace stap::data {
@@ -91,23 +92,12 @@ ActionVector DatasetSkillEnvironment::sample_heuristic_action() {
   DatasetActionOptions options;
   options.heuristic_probability = config_.heuristic_probability;
   options.noise_stddev = config_.heuristic_noise;
-  const sim::Action a = dataset_action(skill_, scene_.scene.snapshot, arguments(), sampler_rng_, options);
-  ActionVector out;
-  for (int i = 0; i < kActionDimension; ++i) out[i] = static_cast<float>(a[static_cast<std::size_t>(i)]);
-  return out;
+  return sim::to_action_vector(dataset_action(skill_, scene_.scene.snapshot, arguments(), sampler_rng_, options));
 }
 
 SkillStepResult DatasetSkillEnvironment::step(const ActionVector& action) {
   if (!active_) throw FailedPreconditionError("step without a current episode: reset() first");
-  sim::Action a{};
-  for (int i = 0; i < kActionDimension; ++i) {
-    const float v = action[i];
-    if (!std::isfinite(v) || v < -1.0f || v > 1.0f) {
-      throw InvalidArgumentError("action component " + std::to_string(i) + " is " + std::to_string(v) +
-                                 ", not in [-1, 1]");
-    }
-    a[static_cast<std::size_t>(i)] = v;
-  }
+  const sim::Action a = sim::checked_action(action);
   active_ = false;
   sim::Simulator& simulator = scenes_->simulator(call_);
   simulator.restore(scene_.scene.snapshot);
@@ -116,9 +106,7 @@ SkillStepResult DatasetSkillEnvironment::step(const ActionVector& action) {
   SkillStepResult out;
   out.reward = result.success() ? 1.0f : 0.0f;
   out.next_dynamics_state = encode_dynamics_state(result.state.observation(), argument_rows_, normalization_);
-  if (!result.success()) {
-    out.failure = std::string(sim::to_string(result.failure)) + (result.message.empty() ? "" : ": " + result.message);
-  }
+  out.failure = sim::failure_text(result);
   return out;
 }
 

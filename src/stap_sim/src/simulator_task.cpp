@@ -1,9 +1,8 @@
 #include "stap_sim/simulator_task.hpp"
 
-#include <cmath>
 #include <string>
 
-#include "stap_core/errors.hpp"
+#include "stap_sim/action_vector.hpp"
 
 namespace stap::sim {
 
@@ -19,15 +18,8 @@ WorldSnapshot SimulatorTask::snapshot() const { return simulator_.snapshot(); }
 void SimulatorTask::restore(const WorldSnapshot& snapshot) { simulator_.restore(snapshot); }
 
 TaskStepOutcome SimulatorTask::execute(const SkeletonStep& step, const ActionVector& action) {
-  PrimitiveCall call{step.skill, step.arguments, {}};
-  for (int i = 0; i < kActionDimension; ++i) {
-    if (!(std::abs(action[i]) <= 1.0f)) {  // also rejects NaN
-      throw InvalidArgumentError(step.to_string() + ": action[" + std::to_string(i) + "] = " +
-                                 std::to_string(action[i]) + " is not in [-1, 1]");
-    }
-    call.action[static_cast<std::size_t>(i)] = action[i];
-  }
-  PrimitiveResult result = simulator_.execute(call);
+  PrimitiveResult result =
+      simulator_.execute(PrimitiveCall{step.skill, step.arguments, checked_action(action, step.to_string())});
   TaskStepOutcome out;
   out.reward = result.reward;
   out.failure_reason = result.success() ? "" : to_string(result.failure);

@@ -5,6 +5,7 @@
 
 #include "stap_core/errors.hpp"
 #include "stap_core/policy_state.hpp"
+#include "stap_sim/action_vector.hpp"
 #include "stap_sim/task_spec.hpp"
 
 namespace stap::sim {
@@ -120,23 +121,12 @@ ActionVector SimulatedSkillEnvironment::sample_heuristic_action() {
   HeuristicSamplerOptions options;
   options.heuristic_probability = config_.heuristic_probability;
   options.noise_stddev = config_.heuristic_noise;
-  const Action a = sample_action(skill_, scene_.snapshot, arguments_, sampler_rng_, options);
-  ActionVector out;
-  for (int i = 0; i < kActionDimension; ++i) out[i] = static_cast<float>(a[static_cast<std::size_t>(i)]);
-  return out;
+  return to_action_vector(sample_action(skill_, scene_.snapshot, arguments_, sampler_rng_, options));
 }
 
 SkillStepResult SimulatedSkillEnvironment::step(const ActionVector& action) {
   if (!active_) throw FailedPreconditionError("step without a current episode: reset() first");
-  Action a{};
-  for (int i = 0; i < kActionDimension; ++i) {
-    const float v = action[i];
-    if (!std::isfinite(v) || v < -1.0f || v > 1.0f) {
-      throw InvalidArgumentError("action component " + std::to_string(i) + " is " + std::to_string(v) +
-                                 ", not in [-1, 1]");
-    }
-    a[static_cast<std::size_t>(i)] = v;
-  }
+  const Action a = checked_action(action);
   const auto start = Clock::now();
   active_ = false;
   Simulator& sim = generator_->simulator();
@@ -146,10 +136,7 @@ SkillStepResult SimulatedSkillEnvironment::step(const ActionVector& action) {
   SkillStepResult result;
   result.reward = last_result_.success() ? 1.0f : 0.0f;
   result.next_dynamics_state = encode_dynamics_state(last_result_.state.observation(), argument_rows_, normalization_);
-  if (!last_result_.success()) {
-    result.failure = std::string(to_string(last_result_.failure)) +
-                     (last_result_.message.empty() ? std::string() : ": " + last_result_.message);
-  }
+  result.failure = failure_text(last_result_);
   timing_.steps += 1;
   timing_.step_seconds += seconds_since(start);
   return result;
