@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "stap_dds/checked_type_support.hpp"
 #include "stap_dds/errors.hpp"
 #include "stap_dds/security.hpp"
 
@@ -105,6 +106,7 @@ std::string Participant::guid_prefix() const {
 }
 
 fdds::Topic* Participant::topic(const std::string& topic_name, fdds::TypeSupport type) {
+  type = checked(std::move(type));  // a malformed sample is dropped, never thrown into the reader's thread
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = topics_.find(topic_name);
   if (found != topics_.end()) {

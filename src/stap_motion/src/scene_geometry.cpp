@@ -78,6 +78,11 @@ std::vector<LinkGeometry> object_geometry(const SceneObject& object) {
       const double sx = s.box_size.x() > 0 ? s.box_size.x() : kRackSize[0];
       const double sy = s.box_size.y() > 0 ? s.box_size.y() : kRackSize[1];
       const double sz = s.box_size.z() > 0 ? s.box_size.z() : kRackSize[2];
+      // Legs of negative height would abort the process inside ODE (found by fuzz/targets/motion_requests).
+      if (!(sz > 2 * t)) {
+        throw InvalidArgumentError("rack '" + n + "' needs a box_size z above " + std::to_string(2 * t) +
+                                   " m (its top plate and bars)");
+      }
       parts.push_back(box_part(n + "/top", translation(0, 0, -0.5 * t), {sx, sy, t}));
       const double leg_height = sz - 2 * t;
       int leg = 0;

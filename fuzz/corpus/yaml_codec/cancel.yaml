@@ -1,0 +1,4 @@
+stap::msg::CancelRequest
+header:
+  client_id: ""
+  sequence_number: 0

@@ -1,0 +1,4 @@
+stap::msg::GetStateRequest
+header:
+  client_id: ""
+  sequence_number: 0

@@ -1,0 +1,4 @@
+stap::msg::GetLifecycleStateRequest
+header:
+  client_id: ""
+  sequence_number: 0
