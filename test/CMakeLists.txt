@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(stap_system_tests NONE)
 
 # System tests: launch component graphs through the user-facing scripts and check what they print.
-# DDS domains 90-99 belong to these tests. The graph comes from the installed workspace (package.xml orders
+# DDS domains 80-99 belong to these tests. The graph comes from the installed workspace (package.xml orders
 # this package after the components it launches).
 
 include(CTest)
@@ -41,6 +41,9 @@ if(BUILD_TESTING)
   # Long jobs killed with SIGKILL at random points and re-run end exactly as uninterrupted runs (no DDS).
   add_test(NAME resume_after_kill COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resume_after_kill.sh ${ROOT})
   set_tests_properties(resume_after_kill PROPERTIES TIMEOUT 400)
+  # SIGKILL of sim_server, then of skill_server, during a solve: UNAVAILABLE naming it within 10 s; restarted, served.
+  add_test(NAME kill_during_solve COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_kill_during_solve.sh ${ROOT})
+  set_tests_properties(kill_during_solve PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=89")
   # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
   add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
     ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)

@@ -29,8 +29,9 @@
     <rtps>
       <builtin>
         <discovery_config>
-          <!-- A crashed component disappears from the graph within a few seconds. -->
-          <leaseDuration><sec>5</sec></leaseDuration>
+          <!-- A crashed (even SIGKILLed) component leaves the graph within 3 s: three announcements missed. Its
+               service clients then end their calls UNAVAILABLE instead of waiting for the call timeout. -->
+          <leaseDuration><sec>3</sec></leaseDuration>
           <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
         </discovery_config>
         <!-- A non-empty metatraffic unicast list is what removes the default multicast locator. -->

@@ -16,7 +16,7 @@ set(PROFILE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../config/dds)
 stap_add_library(stap_dds
   SOURCES src/participant.cpp src/qos.cpp src/names.cpp src/service_status.cpp src/client_id.cpp
           src/parameters.cpp src/component.cpp src/component_registry.cpp src/component_main.cpp
-          src/reply_gate.cpp src/security.cpp
+          src/reply_gate.cpp src/security.cpp src/server_watch.cpp
   PUBLIC_DEPS stap_interfaces::stap_interfaces stap_core::stap_core stap_cli::stap_cli fastrtps Threads::Threads
     ${CMAKE_DL_LIBS}
   PCH ${STAP_PCH_DDS})
@@ -32,7 +32,7 @@ stap_add_executable(stap_container SOURCES src/container_main.cpp LIBS stap_dds)
 include(CTest)
 stap_add_gtests(
   SOURCES test/test_pub_sub.cpp test/test_service.cpp test/test_component.cpp test/test_discovery.cpp
-          test/test_parameters.cpp
+          test/test_parameters.cpp test/test_service_death.cpp
   LIBS stap_dds
   TIMEOUT 120)
 if(BUILD_TESTING)

@@ -44,8 +44,21 @@ stap::dds::TransitionResult Executive::on_configure() {
   return stap::dds::TransitionResult::ok();
 }
 
+SimServerTask& Executive::sim_task(const ExecutiveConfig& config) {
+  const std::chrono::milliseconds timeout(static_cast<long long>(config.sim_call_timeout_s * 1000));
+  if (!sim_ || sim_->service() != config.sim_service) {
+    sim_ = std::make_unique<SimServerTask>(participant(), config.sim_service, timeout);
+  }
+  sim_->set_timeout(timeout);
+  return *sim_;
+}
+
 stap::dds::TransitionResult Executive::on_cleanup() {
   run_.cancel_all();
+  {
+    const std::lock_guard<std::mutex> idle(solving_);
+    sim_.reset();
+  }
   cancel_service_.reset();
   solve_v2_.reset();
   solve_.reset();
@@ -82,21 +95,25 @@ msg::SolveReply Executive::solve(const msg::SolveRequest& request) {
     planning::make_planning_problem(given, skeleton, signatures);  // before the given scene replaces the world
   }
 
-  SimServerTask sim(participant(), config.sim_service,
-                    std::chrono::milliseconds(static_cast<long long>(config.sim_call_timeout_s * 1000)));
+  SimServerTask& sim = sim_task(config);
   stap::WorldSnapshot start;
-  if (!request.task().empty()) {
-    start = sim.reset(request.task(), request.seed());
-  } else if (!given.objects.empty()) {
-    sim.restore(given);
-    start = given;
-  } else {
-    start = sim.snapshot();
-  }
+  at_stage([] { return std::string("setting up the scene, before planning"); }, [&] {
+    if (!request.task().empty()) {
+      start = sim.reset(request.task(), request.seed());
+    } else if (!given.objects.empty()) {
+      sim.restore(given);
+      start = given;
+    } else {
+      start = sim.snapshot();
+    }
+  });
   // Objects of the scene: the planning problem validates the skeleton against it (INVALID_ARGUMENT).
   const planning::PlanningProblem problem = planning::make_planning_problem(start, skeleton, signatures);
 
-  RemotePlanner planner(participant(), planner_options);
+  // A sim_server that dies while the planner plans ends the plan at once (the solve cannot go on without it).
+  RemotePlanner::Options watched = planner_options;
+  watched.dependency_lost = [&sim] { return sim.lost(); };
+  RemotePlanner planner(participant(), watched);
   std::atomic<unsigned> step_index{0};
   auto progress = [&](const planning::PlanProgress& p) {
     progress_->publish(planner_server::to_message(p, request.header(), step_index.load()));
@@ -107,7 +124,8 @@ msg::SolveReply Executive::solve(const msg::SolveRequest& request) {
   if (request.plan_only()) {
     planning::PlanningTermination termination;
     termination.cancel_flag(run_.flag());
-    const planning::PlanResult plan = planner.plan(problem, termination, request.seed(), progress);
+    const planning::PlanResult plan = at_stage([&] { return "planning, " + step_stage(skeleton, 0); },
+                                               [&] { return planner.plan(problem, termination, request.seed(), progress); });
     planner_server::fill_reply(problem, plan, reply.first_plan());
     reply.planning_time_s(plan.planning_time_s);
     reply.predicted_success(plan.has_plan() ? plan.predicted_success : 0.0);
@@ -116,9 +134,11 @@ msg::SolveReply Executive::solve(const msg::SolveRequest& request) {
     planning::ExecutionOptions options;
     options.closed_loop = !request.open_loop();
     options.seed = request.seed();
-    const planning::EpisodeResult episode = planning::execute_skeleton(
-        sim, signatures, planner, skeleton, options, run_.flag(), progress,
-        [&](const planning::ExecutedStep&) { ++step_index; });
+    const planning::EpisodeResult episode =
+        at_stage([&] { return step_stage(skeleton, step_index.load()); }, [&] {
+          return planning::execute_skeleton(sim, signatures, planner, skeleton, options, run_.flag(), progress,
+                                            [&](const planning::ExecutedStep&) { ++step_index; });
+        });
     planner_server::fill_reply(problem, episode.first_plan, reply.first_plan());
     fill_reply_episode(reply, episode);
     reply.planning_time_s(episode.first_plan.planning_time_s);

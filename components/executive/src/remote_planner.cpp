@@ -63,8 +63,10 @@ planning::PlanResult RemotePlanner::plan(const planning::PlanningProblem& proble
   // Forward a cancel until the planner confirms it stopped a running plan (a cancel that arrives before the
   // plan starts finds nothing running).
   bool cancel_confirmed = false;
+  std::string lost;
   while (pending.wait_for(20ms) != std::future_status::ready) {
-    if (!cancel_confirmed && termination.cancelled()) {
+    if (lost.empty() && options_.dependency_lost) lost = options_.dependency_lost();
+    if (!cancel_confirmed && (termination.cancelled() || !lost.empty())) {
       const auto reply = cancel_.call(msg::CancelRequest(), {5000ms, 1000ms});
       cancel_confirmed = reply.status().code() == msg::STATUS_OK && reply.was_running();
       if (!cancel_confirmed) pending.wait_for(200ms);
@@ -75,6 +77,7 @@ planning::PlanResult RemotePlanner::plan(const planning::PlanningProblem& proble
     std::lock_guard<std::mutex> lock(sink_mutex_);
     sink_ = nullptr;
   }
+  if (!lost.empty()) throw stap::dds::ServiceError(msg::STATUS_UNAVAILABLE, lost + " (planning was cancelled)");
   planner_server::throw_unless_ok(reply.status(), "planner_server '" + options_.service + "'");
   return planner_server::plan_result_from_reply(problem, reply);
 }

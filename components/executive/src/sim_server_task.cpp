@@ -21,7 +21,8 @@ Reply checked(Reply reply, const std::string& service) {
 
 SimServerTask::SimServerTask(std::shared_ptr<stap::dds::Participant> participant, const std::string& service,
                              std::chrono::milliseconds timeout)
-    : service_(service),
+    : participant_(participant),
+      service_(service),
       options_{timeout, std::chrono::milliseconds(1000)},
       reset_(participant, service + "/reset"),
       get_(participant, service + "/get_world_state"),
@@ -63,6 +64,19 @@ stap::TaskStepOutcome SimServerTask::execute(const stap::SkeletonStep& step, con
   outcome.failure_message = reply.failure_message();
   outcome.state = sim_server::from_message(reply.snapshot());
   return outcome;
+}
+
+std::string SimServerTask::lost() const {
+  const bool lost = execute_.server_lost() || reset_.server_lost() || get_.server_lost() || set_.server_lost();
+  if (!lost) return "";
+  std::string text = "sim_server '" + service_ + "' died";
+  for (const char* name : {"/execute_primitive", "/reset", "/get_world_state", "/set_world_state"}) {
+    if (const auto since = participant_->lost_servers().lost_since(service_ + name)) {
+      const auto ago = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - *since);
+      return text + " " + std::to_string(ago.count()) + " ms ago";
+    }
+  }
+  return text;
 }
 
 }  // namespace executive

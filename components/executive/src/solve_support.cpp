@@ -61,6 +61,12 @@ msg::ExecutedStep to_message(const planning::ExecutedStep& step) {
   return out;
 }
 
+std::string step_stage(const std::vector<stap::SkeletonStep>& skeleton, unsigned executed) {
+  std::string text = "at step " + std::to_string(executed + 1) + " of " + std::to_string(skeleton.size());
+  if (executed < skeleton.size()) text += " (" + skeleton[executed].to_string() + ")";
+  return text;
+}
+
 // PNG frames of the executed plan: the start, then the state after every executed step.
 std::vector<std::string> render(const std::string& directory, const std::string& prefix,
                                 const std::vector<stap::WorldSnapshot>& states,

@@ -3,12 +3,14 @@
 // What both solve services of the executive (solve and solve_v2) share: the checked planner options of a
 // request, a task's skeleton, executed steps as messages and the PNG frames of an execution.
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "executive/executive.hpp"
 #include "executive/remote_planner.hpp"
 #include "sim_server/conversions.hpp"
+#include "stap_dds/service_status.hpp"
 #include "stap_interfaces/msg/Planner.h"
 #include "stap_planning/execution.hpp"
 #include "stap_sim/task_spec.hpp"
@@ -52,6 +54,22 @@ void fill_reply_episode(Reply& reply, const stap::planning::EpisodeResult& episo
   reply.predicted_success(episode.predicted_success());
   reply.cancelled(episode.cancelled);
 }
+
+/// Runs `work`. A component of the graph that died (UNAVAILABLE) or went silent (TIMEOUT) is rethrown with
+/// the stage the solve had reached appended ("at step 2 of 3 (pick(hook, table))"): the reply names the
+/// component (its service) and how far the solve got. `stage` is called only then.
+template <class Work>
+auto at_stage(const std::function<std::string()>& stage, Work&& work) -> decltype(work()) {
+  try {
+    return work();
+  } catch (const stap::dds::ServiceError& e) {
+    if (e.code() != stap::msg::STATUS_UNAVAILABLE && e.code() != stap::msg::STATUS_TIMEOUT) throw;
+    throw stap::dds::ServiceError(e.code(), std::string(e.what()) + " [the solve stopped " + stage() + "]");
+  }
+}
+
+/// "at step k of n (skill(args))" for the step after `executed` steps of `skeleton`.
+std::string step_stage(const std::vector<stap::SkeletonStep>& skeleton, unsigned executed);
 
 /// PNG frames of the executed plan: the start, then the state after every executed step.
 std::vector<std::string> render(const std::string& directory, const std::string& prefix,

@@ -90,19 +90,20 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   const stap::WorldSnapshot given = given_scene ? sim_server::from_message(request.snapshot()) : stap::WorldSnapshot{};
   if (given_scene && !goal.skeleton.empty()) planning::make_planning_problem(given, goal.skeleton, signatures);
 
-  SimServerTask sim(participant(), config.sim_service,
-                    std::chrono::milliseconds(static_cast<long long>(config.sim_call_timeout_s * 1000)));
+  SimServerTask& sim = sim_task(config);
   stap::WorldSnapshot start;
-  if (goal.task) {
-    start = sim.reset(request.task(), request.seed());
-  } else if (goal.problem) {
-    start = sim.reset_inline(goal.problem->scene_yaml, request.seed());
-  } else if (given_scene) {
-    sim.restore(given);
-    start = given;
-  } else {
-    start = sim.snapshot();
-  }
+  at_stage([] { return std::string("setting up the scene, before planning"); }, [&] {
+    if (goal.task) {
+      start = sim.reset(request.task(), request.seed());
+    } else if (goal.problem) {
+      start = sim.reset_inline(goal.problem->scene_yaml, request.seed());
+    } else if (given_scene) {
+      sim.restore(given);
+      start = given;
+    } else {
+      start = sim.snapshot();
+    }
+  });
 
   // From perception: plan from what the camera sees and observe through it; sim_server executes.
   std::optional<perception_server::PerceivedTask> perceived;
@@ -177,7 +178,10 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   }
 
   // Plan every candidate from the same start with the same seed; greedy takes the first.
-  RemotePlanner planner(participant(), planner_options);
+  // A sim_server that dies while the planner plans ends the plan at once (the solve cannot go on without it).
+  RemotePlanner::Options watched = planner_options;
+  watched.dependency_lost = [&sim] { return sim.lost(); };
+  RemotePlanner planner(participant(), watched);
   auto progress = [&](const planning::PlanProgress& p) {
     progress_->publish(planner_server::to_message(p, request.header(), 0));
   };
@@ -189,7 +193,9 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
     if (i > 0 && !plans_every_candidate(planner_options.method)) break;
     planning::PlanningTermination termination;
     termination.cancel_flag(run_.flag());
-    plans.push_back(planner.plan(problems[i], termination, request.seed(), progress));
+    plans.push_back(at_stage(
+        [&] { return "planning candidate " + std::to_string(i + 1) + " of " + std::to_string(skeletons.size()); },
+        [&] { return planner.plan(problems[i], termination, request.seed(), progress); }));
     const planning::PlanResult& plan = plans.back();
     planning_time += plan.planning_time_s;
     scores.push_back({plan.has_plan(), plan.has_plan() ? plan.predicted_success : 0.0, plan_uncertainty(plan)});
@@ -234,9 +240,11 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
   planning::ExecutionOptions options;
   options.closed_loop = !request.open_loop();
   options.seed = request.seed();
-  const planning::EpisodeResult episode = planning::execute_skeleton(
-      observed, signatures, from_winner, steps[c], options, run_.flag(), step_progress,
-      [&](const planning::ExecutedStep&) { ++step_index; });
+  const planning::EpisodeResult episode =
+      at_stage([&] { return step_stage(steps[c], step_index.load()); }, [&] {
+        return planning::execute_skeleton(observed, signatures, from_winner, steps[c], options, run_.flag(), step_progress,
+                                          [&](const planning::ExecutedStep&) { ++step_index; });
+      });
   fill_reply_episode(reply, episode);
   reply.solve_status(episode_status(episode.cancelled, episode.success()));
   if (!request.render_directory().empty()) {

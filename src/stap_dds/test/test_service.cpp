@@ -98,9 +98,10 @@ TEST(Service, RestartedServerServesTheNextCall) {
     Server server(server_participant, "echo", echo);
     EXPECT_EQ(client.call(text_request("first")).text(), "first");
   }
-  // The first server process is gone; a call now times out quickly, then a new server takes over.
-  EXPECT_EQ(client.call(text_request("between"), CallOptions{300ms, 100ms}).status().code(),
-            stap::msg::STATUS_TIMEOUT);
+  // The first server is gone: a call now fails quickly (UNAVAILABLE: the client saw it leave), then a new
+  // server takes over.
+  const auto between = client.call(text_request("between"), CallOptions{300ms, 100ms});
+  EXPECT_EQ(between.status().code(), stap::msg::STATUS_UNAVAILABLE) << between.status().message();
   auto server_participant = make_participant(23, "server2");
   Server server(server_participant, "echo", echo);
   const auto reply = client.call(text_request("second"), CallOptions{10s, 500ms});

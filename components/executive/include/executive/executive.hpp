@@ -5,6 +5,7 @@
 #include <mutex>
 #include <string>
 
+#include "executive/sim_server_task.hpp"
 #include "planner_server/cancellable_run.hpp"
 #include "stap_core/config.hpp"
 #include "stap_dds/component.hpp"
@@ -85,10 +86,14 @@ class Executive : public stap::dds::Component {
  private:
   stap::msg::SolveReply solve(const stap::msg::SolveRequest& request);
   stap::msg::SolveReplyV2 solve_v2(const stap::msg::SolveRequestV2& request);  // solve_v2.cpp
+  /// The sim_server clients of a solve. Kept from solve to solve (made again when sim_service changes): they
+  /// know the server that left the graph (SimServerTask::lost) and need no discovery per solve.
+  SimServerTask& sim_task(const ExecutiveConfig& config);
 
   ExecutiveConfig config_;
   std::mutex solving_;  // one solve at a time across solve and solve_v2 (one sim_server, one cancel flag)
   planner_server::CancellableRun run_;
+  std::unique_ptr<SimServerTask> sim_;  // under solving_
   std::unique_ptr<stap::dds::Publisher<stap::msg::PlanProgressPubSubType>> progress_;
   std::unique_ptr<stap::dds::Publisher<stap::msg::SolveReplyPubSubType>> result_;
   std::unique_ptr<stap::dds::Publisher<stap::msg::SolveReplyV2PubSubType>> result_v2_;

@@ -27,13 +27,17 @@ class RemotePlanner : public stap::planning::Planner {
     long long sample_budget = 0;       ///< 0: the preset's
     double timeout_s = 60.0;           ///< per plan (the termination's time limit, when shorter, wins)
     std::chrono::milliseconds call_margin{30000};  ///< DDS call timeout = timeout_s + this
+    /// Asked while a plan runs; a non-empty answer (another component the solve needs died) cancels the plan
+    /// and fails it UNAVAILABLE with that text, instead of finding out after planning.
+    std::function<std::string()> dependency_lost;
   };
   RemotePlanner(std::shared_ptr<stap::dds::Participant> participant, Options options);
   ~RemotePlanner() override;
 
   std::string name() const override { return options_.method; }
   /// @throws stap::InvalidArgumentError when planner_server answers INVALID_ARGUMENT; stap::dds::ServiceError
-  ///         with its code for its other errors (TIMEOUT when it does not answer).
+  ///         with its code for its other errors (TIMEOUT when it does not answer, UNAVAILABLE when it or a
+  ///         dependency died).
   stap::planning::PlanResult plan(const stap::planning::PlanningProblem& problem,
                                   const stap::planning::PlanningTermination& termination, std::uint64_t seed,
                                   const stap::planning::ProgressCallback& progress = {}) override;

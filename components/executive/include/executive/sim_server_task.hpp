@@ -29,15 +29,23 @@ class SimServerTask : public stap::TaskSimulator {
   void restore(const stap::WorldSnapshot& snapshot) override;
   stap::TaskStepOutcome execute(const stap::SkeletonStep& step, const stap::ActionVector& action) override;
 
+  /// Empty while sim_server is alive; once the clients here saw it die (and no live one came back), what to
+  /// tell the caller.
+  std::string lost() const;
+
+  const std::string& service() const { return service_; }
+  void set_timeout(std::chrono::milliseconds timeout) { options_.timeout = timeout; }
+
  private:
   template <class Req, class Rep>
   using Client = stap::dds::ServiceClient<Req, Rep>;
+  std::shared_ptr<stap::dds::Participant> participant_;
   std::string service_;
   stap::dds::CallOptions options_;
-  Client<stap::msg::ResetRequestPubSubType, stap::msg::ResetReplyPubSubType> reset_;
+  mutable Client<stap::msg::ResetRequestPubSubType, stap::msg::ResetReplyPubSubType> reset_;
   mutable Client<stap::msg::GetStateRequestPubSubType, stap::msg::GetStateReplyPubSubType> get_;
-  Client<stap::msg::SetStateRequestPubSubType, stap::msg::SetStateReplyPubSubType> set_;
-  Client<stap::msg::ExecutePrimitiveRequestPubSubType, stap::msg::ExecutePrimitiveReplyPubSubType> execute_;
+  mutable Client<stap::msg::SetStateRequestPubSubType, stap::msg::SetStateReplyPubSubType> set_;
+  mutable Client<stap::msg::ExecutePrimitiveRequestPubSubType, stap::msg::ExecutePrimitiveReplyPubSubType> execute_;
 };
 
 }  // namespace executive

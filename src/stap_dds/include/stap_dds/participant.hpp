@@ -12,6 +12,8 @@
 #include <mutex>
 #include <string>
 
+#include "stap_dds/lost_servers.hpp"
+
 namespace stap::dds {
 
 /// Where a participant's transport settings come from. Defaults give the project's loopback profile.
@@ -67,6 +69,9 @@ class Participant {
     return topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
   }
 
+  /// Services whose server died, as the service clients of this participant saw it.
+  LostServers& lost_servers() { return lost_servers_; }
+
  private:
   std::string name_;
   int domain_id_ = 0;
@@ -75,6 +80,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  LostServers lost_servers_;
 };
 
 }  // namespace stap::dds

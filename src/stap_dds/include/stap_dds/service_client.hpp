@@ -4,6 +4,8 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -15,6 +17,7 @@
 
 #include "stap_dds/names.hpp"
 #include "stap_dds/publisher.hpp"
+#include "stap_dds/server_watch.hpp"
 #include "stap_dds/service_status.hpp"
 
 namespace stap::dds {
@@ -42,11 +45,13 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
       : participant_(participant),
         service_(service),
         client_id_(make_client_id(*participant)),
-        requests_(participant, request_topic_name(service), QosPreset::kServices) {
+        requests_(participant, request_topic_name(service), QosPreset::kServices),
+        servers_(participant->lost_servers(), service) {
+    namespace fdds = eprosima::fastdds::dds;
     auto* topic = participant_->template topic<ReplyPubSubType>(reply_topic_name(service));
     reader_ = participant_->subscriber()->create_datareader(
         topic, reader_qos(QosPreset::kServices), this,
-        eprosima::fastdds::dds::StatusMask::data_available() << eprosima::fastdds::dds::StatusMask::subscription_matched());
+        fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     if (reader_ == nullptr) throw DdsError("could not create the reply reader of service '" + service + "'");
   }
   ~ServiceClient() override {
@@ -59,16 +64,25 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
   const std::string& client_id() const { return client_id_; }
   const std::string& service() const { return service_; }
 
+  /// Whether the server(s) this client knew all died and no live one has come back (see ServerWatch).
+  bool server_lost() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return servers_.server_lost();
+  }
+
   /// True once a server's request reader and reply writer are both matched.
   bool wait_for_server(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     if (!requests_.wait_for_subscribers(1, timeout)) return false;
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_until(lock, deadline, [&] { return reply_writers_ > 0; });
+    return changed_.wait_until(lock, deadline, [&] { return servers_.ready(); });
   }
 
   /// Sends `request` (its header is filled in here) and waits for the reply.
-  /// @returns the server's reply, or a reply whose status is TIMEOUT when none came within `options.timeout`.
+  /// @returns the server's reply; or a reply whose status is UNAVAILABLE when the server died while the call
+  ///          waited (it left the graph: the request is lost with it; a dead process leaves when its
+  ///          participant's discovery lease ends), or when it had died before and no server came back within a
+  ///          short rediscovery wait; or TIMEOUT when no reply came within `options.timeout`.
   Reply call(Request request, const CallOptions& options = {}) {
     const auto start = std::chrono::steady_clock::now();
     const auto deadline = start + options.timeout;
@@ -79,37 +93,60 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
       std::lock_guard<std::mutex> lock(mutex_);
       pending_.emplace(sequence_number, std::nullopt);
     }
-    std::optional<Reply> reply;
-    if (wait_for_server(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - start))) {
-      requests_.publish(request);
+    // A server known dead is given a short time to come back, not the whole timeout.
+    auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - start);
+    if (participant_->lost_servers().lost_since(service_)) wait = std::min(wait, kRediscoveryWait);
+    if (wait_for_server(wait)) {
       std::unique_lock<std::mutex> lock(mutex_);
+      servers_.watch(sequence_number);
+      lock.unlock();
+      requests_.publish(request);
+      lock.lock();
+      auto settled = [&] { return pending_[sequence_number].has_value() || !servers_.lost(sequence_number).empty(); };
       for (;;) {
         auto next_resend = options.resend_period.count() > 0 ? std::chrono::steady_clock::now() + options.resend_period
                                                               : deadline;
         if (next_resend > deadline) next_resend = deadline;
-        changed_.wait_until(lock, next_resend, [&] { return pending_[sequence_number].has_value(); });
-        if (pending_[sequence_number].has_value() || std::chrono::steady_clock::now() >= deadline) break;
+        changed_.wait_until(lock, next_resend, settled);
+        if (settled() || std::chrono::steady_clock::now() >= deadline) break;
+        // A resend covers a sample lost to a late match; a server that matched since is another one, which
+        // does not know the request (and must not execute it on a world it never had).
+        if (servers_.new_server_since(sequence_number)) continue;
         lock.unlock();
         requests_.publish(request);
         lock.lock();
       }
-      reply = std::move(pending_[sequence_number]);
+      std::optional<Reply> reply = std::move(pending_[sequence_number]);
+      const std::string lost = servers_.lost(sequence_number);
       pending_.erase(sequence_number);
+      servers_.forget(sequence_number);
       if (reply) return std::move(*reply);
-      return timeout_reply(request, "no reply from '" + service_ + "' within " +
-                                        std::to_string(options.timeout.count()) + " ms");
+      if (!lost.empty()) return failed_reply(request, stap::msg::STATUS_UNAVAILABLE, lost + "; no reply will come");
+      return failed_reply(request, stap::msg::STATUS_TIMEOUT,
+                          "no reply from '" + service_ + "' within " + std::to_string(options.timeout.count()) + " ms");
     }
     std::lock_guard<std::mutex> lock(mutex_);
     pending_.erase(sequence_number);
-    return timeout_reply(request, "no server for '" + service_ + "' matched within " +
-                                      std::to_string(options.timeout.count()) + " ms");
+    if (const auto since = participant_->lost_servers().lost_since(service_)) {
+      const auto ago = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - *since);
+      return failed_reply(request, stap::msg::STATUS_UNAVAILABLE,
+                          "the server of '" + service_ + "' died " + std::to_string(ago.count()) +
+                              " ms ago and no live server has come back");
+    }
+    return failed_reply(request, stap::msg::STATUS_TIMEOUT,
+                        "no server for '" + service_ + "' matched within " + std::to_string(options.timeout.count()) +
+                            " ms");
   }
 
  private:
-  static Reply timeout_reply(const Request& request, const std::string& message) {
+  /// How long a call waits for a server of a service whose server died (a restarted one is discovered and
+  /// matched within about a second on loopback).
+  static constexpr std::chrono::milliseconds kRediscoveryWait{2500};
+
+  static Reply failed_reply(const Request& request, stap::msg::StatusCode code, const std::string& message) {
     Reply reply;
     reply.header(request.header());
-    reply.status(make_status(stap::msg::STATUS_TIMEOUT, message));
+    reply.status(make_status(code, message));
     return reply;
   }
 
@@ -130,8 +167,10 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
 
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    const auto writer = eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle);
     std::lock_guard<std::mutex> lock(mutex_);
-    reply_writers_ = status.current_count;
+    if (status.current_count_change > 0) servers_.matched(writer);
+    if (status.current_count_change < 0) servers_.unmatched(writer);
     changed_.notify_all();
   }
 
@@ -144,7 +183,7 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<uint64_t, std::optional<Reply>> pending_;
-  int reply_writers_ = 0;
+  ServerWatch servers_;
 };
 
 }  // namespace stap::dds
