@@ -44,6 +44,9 @@ if(BUILD_TESTING)
   # SIGKILL of sim_server, then of skill_server, during a solve: UNAVAILABLE naming it within 10 s; restarted, served.
   add_test(NAME kill_during_solve COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_kill_during_solve.sh ${ROOT})
   set_tests_properties(kill_during_solve PROPERTIES TIMEOUT 180 ENVIRONMENT "STAP_DOMAIN_ID=89")
+  # launch_scripts/supervise.sh: a killed sim_server comes back with back-off; stapctl list counts the restarts.
+  add_test(NAME supervised_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_supervisor.sh ${ROOT})
+  set_tests_properties(supervised_restart PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=88")
   # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
   add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
     ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)

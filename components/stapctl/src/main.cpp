@@ -1,6 +1,7 @@
 // stapctl: the command-line introspection tool of a STAP graph, in the spirit of `ros2`.
 //
-//   stapctl list                                  live components, their type, lifecycle state and services
+//   stapctl list                                  live components, their type, lifecycle state, restarts and
+//                                                 services
 //   stapctl topics                                every topic of the graph with its type
 //   stapctl topics --component TYPE[=NAME]... [--params FILE]
 //                                                 the topics those components publish and subscribe, read from
@@ -76,8 +77,9 @@ void print_yaml(const YAML::Node& node) {
 
 int list_components(const Options& options) {
   stapctl::Graph graph(options.domain_id);
-  const auto* type = stap_interfaces::find_type("stap::msg::ComponentStatus");
-  stapctl::GenericReader reader(graph.participant(), stap::dds::component_status_topic(), *type,
+  // ComponentStatusV2: ComponentStatus with the supervisor's restart count.
+  const auto* type = stap_interfaces::find_type("stap::msg::ComponentStatusV2");
+  stapctl::GenericReader reader(graph.participant(), stap::dds::component_status_v2_topic(), *type,
                                 stap::dds::QosPreset::kLatchedState);
   // Heartbeats come once a second; listen a little longer than that to hear every live component.
   std::map<std::string, YAML::Node> components;
@@ -97,7 +99,8 @@ int list_components(const Options& options) {
     type_width = std::max<int>(type_width, static_cast<int>(status["type"].as<std::string>().size()) + 2);
   }
   std::cout << std::left << std::setw(20) << "NAME" << std::setw(type_width) << "TYPE" << std::setw(14) << "STATE"
-            << std::setw(8) << "PID" << std::setw(10) << "UPTIME" << std::setw(8) << "SERVED" << "SERVICES\n";
+            << std::setw(8) << "PID" << std::setw(10) << "UPTIME" << std::setw(8) << "SERVED" << std::setw(10)
+            << "RESTARTS" << "SERVICES\n";
   for (const auto& [name, status] : components) {
     std::string state = status["state"].as<std::string>();
     state = state.substr(state.find('_') + 1);
@@ -118,7 +121,8 @@ int list_components(const Options& options) {
     }
     std::cout << std::left << std::setw(20) << name << std::setw(type_width) << status["type"].as<std::string>()
               << std::setw(14) << state << std::setw(8) << status["pid"].as<int>() << std::setw(10) << uptime.str()
-              << std::setw(8) << status["requests_served"].as<uint64_t>() << services << "\n";
+              << std::setw(8) << status["requests_served"].as<uint64_t>() << std::setw(10)
+              << status["restarts"].as<uint32_t>() << services << "\n";
   }
   return 0;
 }
@@ -319,7 +323,7 @@ void add_commands(stap::cli::Program& program, Options& o) {
       return command(o);
     };
   };
-  program.subcommand("list", "live components: type, state, pid, uptime, requests served, services")
+  program.subcommand("list", "live components: type, state, pid, uptime, requests served, restarts, services")
       .action(with(list_components));
   Command& topics = program.subcommand("topics", "every topic of the graph with its type, writers and readers");
   topics.option("--component", o.topic_components,

@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <ctime>
 #include <iostream>
 #include <stdexcept>
@@ -59,6 +62,18 @@ msg::Parameter to_message(const stap::config::FieldDescription& field) {
 
 }  // namespace
 
+uint32_t restarts_from_environment() {
+  const char* text = std::getenv("STAP_RESTARTS");
+  if (text == nullptr || *text == '\0') return 0;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text, &end, 10);
+  if (*end != '\0' || errno != 0 || text[0] == '-' || value > std::numeric_limits<uint32_t>::max()) {
+    throw std::invalid_argument(std::string("STAP_RESTARTS must be a non-negative integer, not '") + text + "'");
+  }
+  return static_cast<uint32_t>(value);
+}
+
 Component::Component(std::string type, ComponentOptions options)
     : type_(std::move(type)), name_(options.name), options_(std::move(options)) {
   if (const std::string reason = validate_name(name_); !reason.empty()) {
@@ -73,6 +88,8 @@ Component::Component(std::string type, ComponentOptions options)
 
   status_publisher_ = std::make_unique<Publisher<msg::ComponentStatusPubSubType>>(
       participant_, component_status_topic(), QosPreset::kLatchedState);
+  status_v2_publisher_ = std::make_unique<Publisher<msg::ComponentStatusV2PubSubType>>(
+      participant_, component_status_v2_topic(), QosPreset::kLatchedState);
 
   get_state_service_ = std::make_unique<
       ServiceServer<msg::GetLifecycleStateRequestPubSubType, msg::GetLifecycleStateReplyPubSubType>>(
@@ -287,6 +304,19 @@ void Component::publish_status() {
   status.uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
   status.requests_served(requests_served_.load());
   if (status_publisher_) status_publisher_->publish(status);
+  msg::ComponentStatusV2 v2;
+  v2.name(status.name());
+  v2.type(status.type());
+  v2.state(status.state());
+  v2.host(status.host());
+  v2.pid(status.pid());
+  v2.stamp_ns(status.stamp_ns());
+  v2.uptime_s(status.uptime_s());
+  v2.requests_served(status.requests_served());
+  v2.services(status.services());
+  v2.message(status.message());
+  v2.restarts(restarts_);
+  if (status_v2_publisher_) status_v2_publisher_->publish(v2);
 }
 
 void Component::heartbeat_loop() {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 
 #include "stap_dds/component.hpp"
 #include "stap_interfaces/msg/DiagnosticsPubSubTypes.h"
@@ -194,6 +196,19 @@ TEST(Component, SetParametersValidatesLikeTheFile) {
                  tool, "counter/get_parameters", get).status().code()),
             msg::STATUS_NOT_FOUND);
   counter.shut_down();
+}
+
+// launch_scripts/supervise.sh passes the restart count in STAP_RESTARTS; ComponentStatusV2 reports it.
+TEST(Component, RestartCountComesFromTheSupervisor) {
+  unsetenv("STAP_RESTARTS");
+  EXPECT_EQ(restarts_from_environment(), 0u);
+  setenv("STAP_RESTARTS", "3", 1);
+  EXPECT_EQ(restarts_from_environment(), 3u);
+  for (const char* bad : {"-1", "two", "3x", "99999999999"}) {
+    setenv("STAP_RESTARTS", bad, 1);
+    EXPECT_THROW(restarts_from_environment(), std::invalid_argument) << bad;
+  }
+  unsetenv("STAP_RESTARTS");
 }
 
 }  // namespace

@@ -46,10 +46,15 @@ struct TransitionResult {
 const char* to_string(LifecycleState state);
 const char* to_string(LifecycleTransition transition);
 
+/// How many times a supervisor restarted this process: STAP_RESTARTS (set by launch_scripts/supervise.sh), 0
+/// when unset. @throws std::invalid_argument when it is not a non-negative integer.
+uint32_t restarts_from_environment();
+
 /// The base of every STAP component: a DDS participant (own or shared), a lifecycle
 /// (unconfigured → inactive → active → finalized) with get_state/change_state services, parameters from a
 /// YAML file with get_parameters/set_parameters services, and a latched ComponentStatus heartbeat on
-/// rt/stap/component_status.
+/// rt/stap/component_status (and ComponentStatusV2, with the supervisor's restart count, on
+/// rt/stap/component_status_v2).
 ///
 /// Derived classes declare their parameters in the constructor, create their DDS entities in on_configure or
 /// on_activate, and use `create_service` for services that only answer while the component is active.
@@ -148,6 +153,8 @@ class Component {
   ParameterSet parameters_;
 
   std::unique_ptr<Publisher<stap::msg::ComponentStatusPubSubType>> status_publisher_;
+  std::unique_ptr<Publisher<stap::msg::ComponentStatusV2PubSubType>> status_v2_publisher_;
+  const uint32_t restarts_ = restarts_from_environment();
   std::unique_ptr<ServiceServer<stap::msg::GetLifecycleStateRequestPubSubType,
                                 stap::msg::GetLifecycleStateReplyPubSubType>> get_state_service_;
   std::unique_ptr<ServiceServer<stap::msg::ChangeLifecycleStateRequestPubSubType,

@@ -12,6 +12,8 @@ inline std::string reply_topic_name(const std::string& service) { return "rr/sta
 
 /// The topic every component's heartbeat goes to.
 inline const char* component_status_topic() { return "rt/stap/component_status"; }
+/// ComponentStatusV2: the heartbeat with the supervisor's restart count.
+inline const char* component_status_v2_topic() { return "rt/stap/component_status_v2"; }
 
 /// Checks a component, topic or service name: non-empty, [A-Za-z0-9_/] only, no leading, trailing or double
 /// slash. Returns an empty string when valid, otherwise the reason.
