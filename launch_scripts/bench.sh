@@ -8,6 +8,9 @@
 #                                         (perception: bench_perception, the camera pipeline on one core
 #                                         on 640x480 synthetic images, target >= 15 frames/s at decimate 1,
 #                                         >= 30 at decimate 2)
+#                                         (faults, only when named: launch_scripts/fault_run.sh, 100 solves
+#                                         with a random process of the graph killed during 20; none may be
+#                                         lost or unanswered; bench_results/faults/faults.csv)
 #
 # Each binary prints its table and writes bench_results/<name>.json.
 #
@@ -82,5 +85,10 @@ for binary in "$STAP_ROOT"/install/*/lib/*/bench_*; do
   fi
 done
 case planning_dds in *"$filter"*) found=1; log "planning_dds"; bench_planning_dds ;; esac
+if [ "$filter" = faults ]; then
+  found=1
+  log "faults"
+  "$STAP_ROOT/launch_scripts/fault_run.sh" --solves 100 --kills 20 --out "$out/faults"
+fi
 [ "$found" -eq 1 ] || die "no benchmark matches '$filter'"
 log "results in $out/"

@@ -47,6 +47,9 @@ if(BUILD_TESTING)
   # launch_scripts/supervise.sh: a killed sim_server comes back with back-off; stapctl list counts the restarts.
   add_test(NAME supervised_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_supervisor.sh ${ROOT})
   set_tests_properties(supervised_restart PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=88")
+  # 10 solves with 2 random kills of a supervised graph (launch_scripts/fault_run.sh): every request answered.
+  add_test(NAME faults_every_request_answered COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_faults.sh ${ROOT})
+  set_tests_properties(faults_every_request_answered PROPERTIES TIMEOUT 150 ENVIRONMENT "STAP_DOMAIN_ID=86")
   # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
   add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
     ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)
