@@ -1,7 +1,9 @@
 #include "perception_server/perceived_task.hpp"
 
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -27,6 +29,9 @@ struct PerceivedTask::Impl {
   std::unique_ptr<sp::SyntheticCamera> camera;
   mutable std::mutex mutex;
   std::size_t views = 0;
+  /// Each object's last perceived state, and the objects a step has moved since (first arguments).
+  std::map<std::string, stap::SceneObject> last_seen;
+  std::set<std::string> moved;
 };
 
 PerceivedTask::PerceivedTask(std::shared_ptr<stap::dds::Participant> participant, stap::TaskSimulator& robot,
@@ -57,6 +62,10 @@ std::size_t PerceivedTask::views() const {
 
 stap::TaskStepOutcome PerceivedTask::execute(const stap::SkeletonStep& step, const stap::ActionVector& action) {
   stap::TaskStepOutcome outcome = robot_.execute(step, action);
+  if (!step.arguments.empty()) {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->moved.insert(step.arguments.front());
+  }
   outcome.state = observe(outcome.state);
   return outcome;
 }
@@ -94,6 +103,10 @@ stap::WorldSnapshot PerceivedTask::observe(const stap::WorldSnapshot& robot_stat
       out.objects.push_back(known);
     } else if (const stap::SceneObject* s = find(seen, known.name)) {
       out.objects.push_back(*s);
+      impl_->last_seen[s->name] = *s;
+      impl_->moved.erase(s->name);
+    } else if (impl_->last_seen.count(known.name) && !impl_->moved.count(known.name)) {
+      out.objects.push_back(impl_->last_seen[known.name]);  // hidden now, and nothing has moved it since
     }
   }
   for (const stap::SceneObject& s : seen) {

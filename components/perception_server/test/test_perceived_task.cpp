@@ -1,6 +1,6 @@
 // The world through the camera for the executive: a robot's snapshot rendered, perceived by a
-// perception_server over DDS, the objects as seen and the arm and held object from the robot; no server and
-// perception's own errors named. Domain 135 belongs to this file.
+// perception_server over DDS, the objects as seen and the arm and held object from the robot, a hidden object
+// remembered until a step moves it; no server and perception's own errors named. Domain 135 belongs to this file.
 #include <gtest/gtest.h>
 
 #include "perception_server/perceived_task.hpp"
@@ -66,6 +66,17 @@ TEST(PerceivedTask, ObservesThroughPerceptionServerWithTheRobotsOwnState) {
   EXPECT_EQ(task.views(), 2u);
   EXPECT_TRUE(fs::exists(fs::path(options.view_directory) / "perception_view1.png"));
   EXPECT_TRUE(fs::exists(fs::path(options.view_directory) / "perception_overlay1.png"));
+
+  // The rack out of the camera's view: remembered as last seen, until a step moves it.
+  ASSERT_EQ(outcome.state.objects[1].name, "rack");
+  const Eigen::Vector3d rack_seen = outcome.state.objects[1].state.pose.position;
+  robot.state.objects[1].state.pose.position.x() += 5.0;
+  stap::WorldSnapshot hidden = task.snapshot();
+  ASSERT_EQ(hidden.objects.size(), robot.state.objects.size());
+  EXPECT_EQ(hidden.objects[1].state.pose.position, rack_seen) << "the rack as last seen";
+  hidden = task.execute({"push", {"rack", "hook"}}, stap::ActionVector::Zero()).state;
+  EXPECT_EQ(hidden.objects.size(), robot.state.objects.size() - 1) << "moved since it was seen: not guessed";
+  for (const auto& o : hidden.objects) EXPECT_NE(o.name, "rack");
 
   // perception's cause comes through: here a real cell's camera (perception_server's own frames) that has
   // sent nothing yet.

@@ -49,20 +49,24 @@ void check_call(const stap::sim::PrimitiveCall& call, const stap::WorldSnapshot&
       throw stap::InvalidArgumentError(what + ": the target must be a movable object");
     }
     if (kinds[1] != stap::ObjectKind::kHook) {
-      throw stap::InvalidArgumentError(what + ": the second argument must be a hook, '" + call.arguments[1] + "' is not");
+      throw stap::InvalidArgumentError(what + ": the second argument must be a hook, '" + call.arguments[1] +
+                                       "' is not");
     }
-    if (n == 3 && kinds[2] != stap::ObjectKind::kRack) throw stap::InvalidArgumentError(what + ": the third argument must be a rack");
+    if (n == 3 && kinds[2] != stap::ObjectKind::kRack) {
+      throw stap::InvalidArgumentError(what + ": the third argument must be a rack");
+    }
   }
 }
 
 ScriptedRobotServer::ScriptedRobotServer(stap::dds::ComponentOptions options)
     : stap::dds::Component("robot_contract::ScriptedRobotServer", std::move(options)) {
-  declare_parameters(&config_, stap::dds::ParameterSet::Validator<ScriptedRobotConfig>([](const ScriptedRobotConfig& c) {
+  const auto check = [](const ScriptedRobotConfig& c) {
     for (const std::string& outcome : c.outcomes) {
       if (!parse_outcome(outcome)) return "outcomes: '" + outcome + "' is neither success nor a failure reason";
     }
     return std::string();
-  }));
+  };
+  declare_parameters(&config_, stap::dds::ParameterSet::Validator<ScriptedRobotConfig>(check));
 }
 
 ScriptedRobotServer::~ScriptedRobotServer() { shut_down(); }

@@ -5,6 +5,8 @@
 /// that executes on the robot it wraps (sim_server, or a real arm's server) and observes through
 /// perception_server. Objects come from the camera; the arm, the gripper and the held object from the robot
 /// itself (its proprioception: a real arm knows what it holds, the camera may not see it in the fingers).
+/// An object hidden now (the hand over the rack's tags, boxes on them) keeps its last perceived state as long
+/// as no executed step has moved it (was its first argument) since; one never seen is absent, never guessed.
 ///
 /// On the simulated cell the camera is the synthetic one: the robot's true snapshot is rendered with the
 /// noise model and sent in the perceive request (closed loop through the camera: the simulator renders its
@@ -47,8 +49,8 @@ class PerceivedTask : public stap::TaskSimulator {
   stap::TaskStepOutcome execute(const stap::SkeletonStep& step, const stap::ActionVector& action) override;
 
   /// What the camera sees of `robot_state` (the robot's own snapshot: the truth on the simulated cell): the
-  /// objects perception reports, in the robot's order (ones it did not see are absent; ones only it saw
-  /// follow), the held object and the arm from the robot.
+  /// objects perception reports, in the robot's order (hidden ones as remembered, see above, otherwise absent;
+  /// ones only the camera saw follow), the held object and the arm from the robot.
   /// @throws stap::FailedPreconditionError naming perception's cause (no table tag in view, a bad frame, no
   ///         answer).
   stap::WorldSnapshot observe(const stap::WorldSnapshot& robot_state) const;
