@@ -19,5 +19,6 @@
   <test_depend>stap_perception</test_depend>
   <test_depend>stap_render</test_depend>
   <test_depend>stap_apps</test_depend>
+  <test_depend>stap_load</test_depend>
   <export><build_type>cmake</build_type></export>
 </package>
