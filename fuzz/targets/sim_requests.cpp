@@ -1,7 +1,7 @@
 // sim_server's requests, validated as the server does before it touches the world: reset's task_yaml (or task
 // name), set_world_state's snapshot (then restored into a simulator, as the server does) and
 // execute_primitive's call. Scene generation and executing a primitive are simulation, not validation, and are
-// left out. Refusals are stap::InvalidArgumentError (the scene and call checks, TaskSpecError) and
+// left out (the world a primitive would run in is built, not stepped). Refusals are stap::InvalidArgumentError (the scene and call checks, TaskSpecError) and
 // stap::NotFoundError (an unknown task, a held object not in the scene).
 
 #include "stap_interfaces/msg/SimulatorPubSubTypes.h"
@@ -31,6 +31,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } else {
         simulator.restore(snapshot);
       }
+      // restore() only stores the state; the physics world of the next primitive is built here, without a
+      // single step (a scene ODE cannot build must be refused by restore, not abort that primitive).
+      simulator.settle(0.0);
     });
   });
   stap::fuzz::dispatch<stap::msg::ExecutePrimitiveRequestPubSubType>(

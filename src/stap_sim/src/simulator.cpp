@@ -8,6 +8,7 @@
 #include "episode.hpp"
 #include "primitives.hpp"
 #include "stap_sim/action_scaling.hpp"
+#include "stap_sim/scene.hpp"
 #include "stap_sim/transit_free_space_planner.hpp"
 #include "world.hpp"
 
@@ -33,6 +34,12 @@ void validate_objects(const std::vector<SceneObject>& objects) {
       throw InvalidSceneError("object '" + o.name + "' has a non-unit orientation quaternion");
     }
     if (o.kind == ObjectKind::kTable) ++tables;
+    // The legs of a rack lower than its top plate and bars would have a negative height, and ODE aborts the
+    // process when the world is built (found by fuzz/targets/sim_requests); 0 or less means the default.
+    if (o.kind == ObjectKind::kRack && o.state.box_size.z() > 0.0 && !(o.state.box_size.z() > 2 * kRackThickness)) {
+      throw InvalidSceneError("rack '" + o.name + "' needs a box_size z above " + std::to_string(2 * kRackThickness) +
+                              " m (its top plate and bars)");
+    }
     if (o.kind == ObjectKind::kBox && !(o.state.box_size.minCoeff() > 0.0 && o.state.box_size.allFinite())) {
       throw InvalidSceneError("box '" + o.name + "' needs a positive, finite box_size");
     }
