@@ -8,7 +8,7 @@
 # queue was full); the server executed exactly the requests it did not refuse (its SERVED count in `stapctl
 # list` grew by that much: nothing executed twice); every component still active and, at the end, shut down
 # cleanly; the resident memory (VmRSS) of every process after the last rollout within 10 % of after the first 100.
-# Prints a table and writes DIR/results.txt, DIR/<run>.json and DIR/<run>.txt.
+# One plan-only solve warms the graph up first (not counted). Prints a table and writes DIR/results.txt, DIR/<run>.json and DIR/<run>.txt.
 #
 #   launch_scripts/bench_load.sh [--out DIR] [--clients N] [--concurrent M] [--rollouts K] [--rollout-clients C]
 #                                [--no-execute]
@@ -92,6 +92,8 @@ run_load() {
   check "$status" "$label: all 5 components still listed and active"
 }
 
+# One solve before the measured ones: the first plan of a fresh graph also pays for warming the planner up.
+stapctl solve hook_reach_1 --seed 0 --no-execute >"$work/warm_up.txt" 2>&1 || { cat "$work/warm_up.txt"; die "the warm-up solve failed"; }
 log "solve, plan only: $clients clients x $concurrent concurrent"
 run_load solve_plan executive solve --clients "$clients" --concurrent "$concurrent"
 if [ "$execute" -eq 1 ]; then
