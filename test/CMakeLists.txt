@@ -47,6 +47,10 @@ if(BUILD_TESTING)
   # launch_scripts/supervise.sh: a killed sim_server comes back with back-off; stapctl list counts the restarts.
   add_test(NAME supervised_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_supervisor.sh ${ROOT})
   set_tests_properties(supervised_restart PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=88")
+  # Load (launch_scripts/bench_load.sh, small): 4 x 4 concurrent solves and 100 rollouts from 4 clients, exactly
+  # one reply each (a result or UNAVAILABLE: queue full), nothing executed twice, no component lost.
+  add_test(NAME load_one_reply_each COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_load.sh ${ROOT})
+  set_tests_properties(load_one_reply_each PROPERTIES TIMEOUT 90 ENVIRONMENT "STAP_DOMAIN_ID=87")
   # 10 solves with 2 random kills of a supervised graph (launch_scripts/fault_run.sh): every request answered.
   add_test(NAME faults_every_request_answered COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_faults.sh ${ROOT})
   set_tests_properties(faults_every_request_answered PROPERTIES TIMEOUT 150 ENVIRONMENT "STAP_DOMAIN_ID=86")
