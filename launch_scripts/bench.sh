@@ -11,6 +11,9 @@
 #                                         (faults, only when named: launch_scripts/fault_run.sh, 100 solves
 #                                         with a random process of the graph killed during 20; none may be
 #                                         lost or unanswered; bench_results/faults/faults.csv)
+#                                         (load, only when named: launch_scripts/bench_load.sh, 10 clients x
+#                                         10 concurrent solves, plan only and executed, 1000 skills/rollout
+#                                         calls from 4 clients; exactly one reply each; bench_results/load/)
 #
 # Each binary prints its table and writes bench_results/<name>.json.
 #
@@ -89,6 +92,11 @@ if [ "$filter" = faults ]; then
   found=1
   log "faults"
   "$STAP_ROOT/launch_scripts/fault_run.sh" --solves 100 --kills 20 --out "$out/faults"
+fi
+if [ "$filter" = load ]; then  # by name only, like faults: it starts a graph of its own
+  found=1
+  log "load"
+  "$STAP_ROOT/launch_scripts/bench_load.sh" --out "$out/load"
 fi
 [ "$found" -eq 1 ] || die "no benchmark matches '$filter'"
 log "results in $out/"
