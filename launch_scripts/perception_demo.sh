@@ -5,13 +5,14 @@
 # perception_server reads it back, the planner plans from that, sim_server executes.
 #
 #   launch_scripts/perception_demo.sh [--task T] [--seed N] [--out DIR] [--compare]
-#   launch_scripts/perception_demo.sh --task T --instances K [--seed N]
+#   launch_scripts/perception_demo.sh --task T --instances K [--seed N] [--no-noise]
 #
 # Prints the initial scene as perceived against the true one, every executed step and the outcome; --compare
 # also solves the same task and seed from the simulator's true state. DIR (default out/perception_demo) gets the
 # camera views T_seedN_camera_view<k>.png, their overlays T_seedN_camera_overlay<k>.png and the frames of the
 # executed plan (those of the --compare solve in DIR/from_truth). --instances K: seeds N..N+K-1, each solved
-# from perception and from the true state (no images written); prints both task success rates.
+# from perception and from the true state (no images written); prints both task success rates. --no-noise: the
+# synthetic camera without its noise model and miscalibration (executive parameter perception_noise false).
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 
@@ -20,6 +21,7 @@ seed=0
 out="out/perception_demo"
 compare=0
 instances=0
+noise=true
 while [ $# -gt 0 ]; do
   case "$1" in
     --task) task="$2"; shift 2 ;;
@@ -27,8 +29,9 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --compare) compare=1; shift ;;
     --instances) instances="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
-    *) echo "perception_demo.sh: unknown option '$1' (--task T, --seed N, --out DIR, --compare, --instances K)" >&2; exit 2 ;;
+    --no-noise) noise=false; shift ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    *) echo "perception_demo.sh: unknown option '$1' (--task T, --seed N, --out DIR, --compare, --instances K, --no-noise)" >&2; exit 2 ;;
   esac
 done
 [[ "$instances" =~ ^[0-9]+$ ]] || { echo "perception_demo.sh: --instances wants a count, got '$instances'" >&2; exit 2; }
@@ -49,6 +52,7 @@ planning_graph_start "$work"
 perception_server_main --name perception >"$work/perception.log" 2>&1 &
 perception=$!
 planning_graph_wait_for_line "$work/perception.log" "active: perception" 30
+stapctl param set executive perception_noise "$noise" >/dev/null || die "param set executive perception_noise"
 
 solve() {  # solve SOURCE FILE DIR
   stapctl --timeout 600 call executive/solve_v2 \
