@@ -6,6 +6,7 @@
 #
 #   launch_scripts/fuzz.sh [TARGET|all] [SECONDS]     (defaults: all, 60)
 #   launch_scripts/fuzz.sh --list
+#   launch_scripts/fuzz.sh --build-only               (then FUZZ_NO_BUILD=1 runs skip the build, e.g. in parallel)
 #
 # The targets link the libraries of the normal build (install/, built first when missing); the libraries are
 # not instrumented unless STAP_FUZZ_INSTRUMENT names packages ("stap_core stap_symbolic"), which are then
@@ -18,7 +19,7 @@ set -euo pipefail
 . "$(dirname "$0")/common.sh"
 
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 
@@ -27,6 +28,11 @@ targets_of() { sed -n 's/^  \([a-z_]*\) ".*/\1/p' fuzz/CMakeLists.txt; }
 if [ "${1:-}" = "--list" ]; then
   targets_of
   exit 0
+fi
+build_only=0
+if [ "${1:-}" = "--build-only" ]; then
+  build_only=1
+  shift
 fi
 target="${1:-all}"
 seconds="${2:-60}"
@@ -57,12 +63,17 @@ if [ -n "${STAP_FUZZ_INSTRUMENT:-}" ]; then
   set -u
 fi
 
-log "building the libFuzzer targets (build_fuzz/targets)"
-cmake -S fuzz -B "$out/targets" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
-  -DCMAKE_BUILD_TYPE=Release >"$out/cmake.log" 2>&1 || die "cmake failed (see build_fuzz/cmake.log)"
-# shellcheck disable=SC2046
-cmake --build "$out/targets" -j"${FUZZ_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done) \
-  >"$out/build.log" 2>&1 || die "build failed (see build_fuzz/build.log)"
+if [ "${FUZZ_NO_BUILD:-0}" = "1" ]; then
+  log "FUZZ_NO_BUILD=1: using the targets already in build_fuzz/targets"
+else
+  log "building the libFuzzer targets (build_fuzz/targets)"
+  cmake -S fuzz -B "$out/targets" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
+    -DCMAKE_BUILD_TYPE=Release >"$out/cmake.log" 2>&1 || die "cmake failed (see build_fuzz/cmake.log)"
+  # shellcheck disable=SC2046
+  cmake --build "$out/targets" -j"${FUZZ_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done) \
+    >"$out/build.log" 2>&1 || die "build failed (see build_fuzz/build.log)"
+fi
+[ "$build_only" -eq 1 ] && exit 0
 
 # ASan: no leak checks inside yaml-cpp/Fast DDS statics are wanted as failures of the decoders, but real
 # leaks are; keep detect_leaks on. UBSan stops at the first report (-fno-sanitize-recover above).
@@ -75,6 +86,7 @@ summary=""
 for t in $targets; do
   corpus="$out/corpus/$t"
   artifacts="$out/artifacts/$t/"
+  rm -rf "$artifacts"  # only this run's findings are reported and copied
   mkdir -p "$corpus" "$artifacts"
   seeds="fuzz/corpus/$t"
   regressions="fuzz/regressions/$t"

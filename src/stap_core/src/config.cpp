@@ -26,7 +26,11 @@ std::string Choices::to_string() const {
 void YamlReader::reject_unknown_keys() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    // A key that is a mapping or a list (`? [a, b]: 1`) has no name to look up (found by fuzz/targets).
+    if (!entry.first.IsScalar()) {
+      throw ConfigError(path_, "a key must be a name, got " + detail::describe_node(entry.first));
+    }
+    const std::string key = entry.first.Scalar();
     if (known_.count(key) == 0) {
       std::string known;
       for (const auto& k : known_) known += (known.empty() ? "" : ", ") + k;

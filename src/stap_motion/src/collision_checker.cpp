@@ -63,7 +63,12 @@ struct CollisionChecker::Impl {
       : model(m), options(std::move(o)), scene(std::move(objects)) {
     detail::init_ode();
     validate();
-    rebuild();
+    try {
+      rebuild();
+    } catch (...) {
+      destroy();  // a throwing constructor runs no destructor: the ODE spaces built so far would leak
+      throw;
+    }
   }
 
   ~Impl() { destroy(); }

@@ -240,7 +240,7 @@ ModelManifest read_manifest(const std::string& stem) {
   Json j;
   try {
     j = Json::parse(read_file(path));
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number that overflows
     throw FileFormatError(path + ": " + e.what());
   }
   return ModelManifest::from_json(j, path);

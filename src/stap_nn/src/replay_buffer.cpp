@@ -179,7 +179,7 @@ ReplayBuffer ReplayBuffer::load(const std::string& path, Json* description) {
   if (description) {
     try {
       *description = Json::parse(file.metadata("description"));
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number that overflows
       throw FileFormatError(path + ": replay buffer description: " + e.what());
     }
   }

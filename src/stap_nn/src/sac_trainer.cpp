@@ -380,7 +380,7 @@ bool SacTrainer::resume() {
   auto meta_json = [&](const std::string& key) {
     try {
       return Json::parse(file.metadata(key));
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number that overflows
       throw FileFormatError(path + ": metadata '" + key + "': " + e.what());
     }
   };

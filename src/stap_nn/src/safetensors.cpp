@@ -124,7 +124,7 @@ SafetensorsFile SafetensorsFile::parse(std::string bytes, const std::string& nam
   Json header;
   try {
     header = Json::parse(f.bytes_.substr(8, n));
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number that overflows
     throw fail(std::string("header: ") + e.what());
   }
   if (!header.is_object()) throw fail("header is not a JSON object");
