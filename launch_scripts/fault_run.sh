@@ -9,7 +9,8 @@
 # (--seed, default the shell's PID; printed), a random process of the graph (sim_server, skill_server or the
 # container of planner, task_planner and executive) is killed with SIGKILL 0.1-0.8 s into the solve; the next
 # solve starts once the supervisor has it back. Each solve is classified: served (a result), unavailable
-# (STATUS_UNAVAILABLE), error (another status) or unanswered (no answer within 120 s). Writes DIR/faults.csv
+# (STATUS_UNAVAILABLE), starting (FAILED_PRECONDITION "not active": the restarted executive answered while it
+# was still configuring), error (another status) or unanswered (no answer within 120 s). Writes DIR/faults.csv
 # (solve,seed,killed,outcome,seconds,message) and prints the totals; exit status 1 when a request was unanswered
 # or answered with another error. Defaults: 10 solves, 2 kills, DIR a temporary directory.
 set -euo pipefail
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
     --kills) kills="${2-}"; shift 2 ;;
     --seed) seed="${2-}"; shift 2 ;;
     --out) out="${2-}"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fault_run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -50,7 +51,7 @@ child_of() { pgrep -P "$1" | head -1; }
 starts() { grep -c "active: " "$work/$1.log" || true; }
 
 echo "solve,seed,killed,outcome,seconds,message" >"$out/faults.csv"
-declare -A totals=([served]=0 [unavailable]=0 [error]=0 [unanswered]=0)
+declare -A totals=([served]=0 [unavailable]=0 [starting]=0 [error]=0 [unanswered]=0)
 for ((i = 0; i < solves; i++)); do
   killed=""
   start=$(date +%s.%N)
@@ -74,6 +75,8 @@ for ((i = 0; i < solves; i++)); do
     outcome=unanswered
   elif grep -q STATUS_UNAVAILABLE "$work/solve.err"; then
     outcome=unavailable
+  elif grep -q "STATUS_FAILED_PRECONDITION: component '.*' is not active" "$work/solve.err"; then
+    outcome=starting  # a restarted component answered before it was active
   else
     outcome=error
   fi
@@ -92,5 +95,5 @@ for ((i = 0; i < solves; i++)); do
 done
 planning_graph_stop >/dev/null || true
 lost=$((totals[unanswered] + totals[error]))
-log "$solves solves, $kills kills: ${totals[served]} served, ${totals[unavailable]} unavailable, ${totals[error]} other errors, ${totals[unanswered]} unanswered (lost or unanswered: $lost); $out/faults.csv"
+log "$solves solves, $kills kills: ${totals[served]} served, ${totals[unavailable]} unavailable, ${totals[starting]} refused while starting, ${totals[error]} other errors, ${totals[unanswered]} unanswered (lost or unanswered: $lost); $out/faults.csv"
 [ "$lost" -eq 0 ]

@@ -50,6 +50,7 @@ SimServerTask& Executive::sim_task(const ExecutiveConfig& config) {
     sim_ = std::make_unique<SimServerTask>(participant(), config.sim_service, timeout);
   }
   sim_->set_timeout(timeout);
+  sim_->forget_world();
   return *sim_;
 }
 
@@ -107,6 +108,7 @@ msg::SolveReply Executive::solve(const msg::SolveRequest& request) {
       start = sim.snapshot();
     }
   });
+  sim.mark_world();
   // Objects of the scene: the planning problem validates the skeleton against it (INVALID_ARGUMENT).
   const planning::PlanningProblem problem = planning::make_planning_problem(start, skeleton, signatures);
 

@@ -9,15 +9,17 @@ namespace executive {
 
 namespace msg = stap::msg;
 
-namespace {
-
 template <class Reply>
-Reply checked(Reply reply, const std::string& service) {
-  planner_server::throw_unless_ok(reply.status(), service);
+Reply SimServerTask::checked(Reply reply, const char* call) const {
+  // A reply from a sim_server that is not the one the solve set up (or none: it died) is no answer.
+  if (const std::string gone = lost(); !gone.empty()) throw stap::dds::ServiceError(msg::STATUS_UNAVAILABLE, gone);
+  planner_server::throw_unless_ok(reply.status(), service_ + call);
   return reply;
 }
 
-}  // namespace
+std::uint64_t SimServerTask::servers_matched() const {
+  return reset_.servers_matched() + get_.servers_matched() + set_.servers_matched() + execute_.servers_matched();
+}
 
 SimServerTask::SimServerTask(std::shared_ptr<stap::dds::Participant> participant, const std::string& service,
                              std::chrono::milliseconds timeout)
@@ -33,31 +35,31 @@ stap::WorldSnapshot SimServerTask::reset(const std::string& task, std::uint64_t 
   msg::ResetRequest request;
   request.task(task);
   request.seed(seed);
-  return sim_server::from_message(checked(reset_.call(request, options_), service_ + "/reset").snapshot());
+  return sim_server::from_message(checked(reset_.call(request, options_), "/reset").snapshot());
 }
 
 stap::WorldSnapshot SimServerTask::reset_inline(const std::string& task_yaml, std::uint64_t seed) {
   msg::ResetRequest request;
   request.task_yaml(task_yaml);
   request.seed(seed);
-  return sim_server::from_message(checked(reset_.call(request, options_), service_ + "/reset").snapshot());
+  return sim_server::from_message(checked(reset_.call(request, options_), "/reset").snapshot());
 }
 
 stap::WorldSnapshot SimServerTask::snapshot() const {
   return sim_server::from_message(
-      checked(get_.call(msg::GetStateRequest(), options_), service_ + "/get_world_state").snapshot());
+      checked(get_.call(msg::GetStateRequest(), options_), "/get_world_state").snapshot());
 }
 
 void SimServerTask::restore(const stap::WorldSnapshot& snapshot) {
   msg::SetStateRequest request;
   request.snapshot(sim_server::to_message(snapshot));
-  checked(set_.call(request, options_), service_ + "/set_world_state");
+  checked(set_.call(request, options_), "/set_world_state");
 }
 
 stap::TaskStepOutcome SimServerTask::execute(const stap::SkeletonStep& step, const stap::ActionVector& action) {
   msg::ExecutePrimitiveRequest request;
   request.call(planner_server::to_message(step, action));
-  const auto reply = checked(execute_.call(request, options_), service_ + "/execute_primitive");
+  const auto reply = checked(execute_.call(request, options_), "/execute_primitive");
   stap::TaskStepOutcome outcome;
   outcome.reward = reply.reward();
   outcome.failure_reason = reply.failure_reason();
@@ -67,6 +69,9 @@ stap::TaskStepOutcome SimServerTask::execute(const stap::SkeletonStep& step, con
 }
 
 std::string SimServerTask::lost() const {
+  if (world_servers_ > 0 && servers_matched() != world_servers_) {
+    return "sim_server '" + service_ + "' was restarted during the solve (the new one does not have its world)";
+  }
   const bool lost = execute_.server_lost() || reset_.server_lost() || get_.server_lost() || set_.server_lost();
   if (!lost) return "";
   std::string text = "sim_server '" + service_ + "' died";

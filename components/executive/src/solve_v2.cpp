@@ -104,6 +104,7 @@ msg::SolveReplyV2 Executive::solve_v2(const msg::SolveRequestV2& request) {
       start = sim.snapshot();
     }
   });
+  sim.mark_world();
 
   // From perception: plan from what the camera sees and observe through it; sim_server executes.
   std::optional<perception_server::PerceivedTask> perceived;

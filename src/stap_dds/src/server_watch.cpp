@@ -4,6 +4,7 @@ namespace stap::dds {
 
 void ServerWatch::matched(const Guid& writer) {
   writers_.insert(writer);
+  ++matches_;
   lost_ = false;
   registry_.found(service_);
   for (auto& [id, call] : calls_) call.new_server = call.new_server || !call.servers.count(writer);

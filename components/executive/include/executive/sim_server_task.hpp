@@ -29,9 +29,14 @@ class SimServerTask : public stap::TaskSimulator {
   void restore(const stap::WorldSnapshot& snapshot) override;
   stap::TaskStepOutcome execute(const stap::SkeletonStep& step, const stap::ActionVector& action) override;
 
-  /// Empty while sim_server is alive; once the clients here saw it die (and no live one came back), what to
-  /// tell the caller.
+  /// Empty while sim_server is alive; once the clients here saw it die (and no live one came back), or a new
+  /// sim_server appeared since mark_world (a restarted one, without the world of the solve), what to tell the
+  /// caller. Calls answered after that throw stap::dds::ServiceError UNAVAILABLE with it.
   std::string lost() const;
+  /// The world of the solve is set up: a sim_server that appears from now on does not have it.
+  void mark_world() { world_servers_ = servers_matched(); }
+  /// A new solve: no world set up yet.
+  void forget_world() { world_servers_ = 0; }
 
   const std::string& service() const { return service_; }
   void set_timeout(std::chrono::milliseconds timeout) { options_.timeout = timeout; }
@@ -39,7 +44,12 @@ class SimServerTask : public stap::TaskSimulator {
  private:
   template <class Req, class Rep>
   using Client = stap::dds::ServiceClient<Req, Rep>;
+  template <class Reply>
+  Reply checked(Reply reply, const char* call) const;
+  std::uint64_t servers_matched() const;
+
   std::shared_ptr<stap::dds::Participant> participant_;
+  std::uint64_t world_servers_ = 0;  // servers_matched() at mark_world; 0: not marked
   std::string service_;
   stap::dds::CallOptions options_;
   mutable Client<stap::msg::ResetRequestPubSubType, stap::msg::ResetReplyPubSubType> reset_;

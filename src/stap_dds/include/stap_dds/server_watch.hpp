@@ -33,6 +33,8 @@ class ServerWatch {
   bool ready() const { return !writers_.empty(); }
   /// Whether the servers seen so far all left and none has matched since.
   bool server_lost() const { return lost_; }
+  /// Reply writers matched so far: a change means another server (e.g. a restarted one) appeared.
+  std::uint64_t matches() const { return matches_; }
 
   /// Starts watching call `id` (just before it is sent).
   void watch(std::uint64_t id);
@@ -55,6 +57,7 @@ class ServerWatch {
   std::set<Guid> writers_;  // matched reply writers
   std::map<std::uint64_t, Call> calls_;
   bool lost_ = false;
+  std::uint64_t matches_ = 0;
 };
 
 }  // namespace stap::dds

@@ -70,6 +70,12 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
     return servers_.server_lost();
   }
 
+  /// Reply writers matched so far; a change means another server (e.g. a restarted one) appeared.
+  uint64_t servers_matched() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return servers_.matches();
+  }
+
   /// True once a server's request reader and reply writer are both matched.
   bool wait_for_server(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
