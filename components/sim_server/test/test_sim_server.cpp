@@ -14,7 +14,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace msg = stap::msg;
 
-// Domains 80-89 belong to this file.
+// Domains 80-85 belong to this file (86-89 are system tests': faults, load, supervisor, kill during a solve).
 class SimServerTest : public ::testing::Test {
  protected:
   void start(int domain) {
