@@ -19,6 +19,9 @@ bool finite(const Pose& p) {
   return p.position.allFinite() && p.orientation.coeffs().allFinite();
 }
 
+constexpr double kMinFeatureSize = 1e-3;  // [m]
+constexpr double kMaxFeatureSize = 10.0;
+
 void validate_objects(const std::vector<SceneObject>& objects) {
   if (objects.size() > static_cast<std::size_t>(kMaxObjects - 1)) {
     throw InvalidSceneError("a scene holds at most " + std::to_string(kMaxObjects - 1) + " objects, got " +
@@ -39,6 +42,15 @@ void validate_objects(const std::vector<SceneObject>& objects) {
     if (o.kind == ObjectKind::kRack && o.state.box_size.z() > 0.0 && !(o.state.box_size.z() > 2 * kRackThickness)) {
       throw InvalidSceneError("rack '" + o.name + "' needs a box_size z above " + std::to_string(2 * kRackThickness) +
                               " m (its top plate and bars)");
+    }
+    // Shape features outside [1 mm, 10 m] give bodies whose mass or inertia ODE refuses by aborting the process
+    // (dMassCheck in dBodySetMass; found by fuzz/targets/sim_requests). Zero (or less) means the default shape.
+    for (const double v : {o.state.box_size.x(), o.state.box_size.y(), o.state.box_size.z(), o.state.head_length,
+                           o.state.handle_length}) {
+      if (v > 0.0 && !(v >= kMinFeatureSize && v <= kMaxFeatureSize)) {
+        throw InvalidSceneError("object '" + o.name + "' has a size of " + std::to_string(v) +
+                                " m; sizes must lie in [0.001, 10] m");
+      }
     }
     if (o.kind == ObjectKind::kBox && !(o.state.box_size.minCoeff() > 0.0 && o.state.box_size.allFinite())) {
       throw InvalidSceneError("box '" + o.name + "' needs a positive, finite box_size");
