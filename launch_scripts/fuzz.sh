@@ -47,8 +47,11 @@ fi
 command -v clang++ >/dev/null || die "clang++ not found (apt-get install clang)"
 
 stap_source_workspace
+normal_ld="${LD_LIBRARY_PATH:-}"  # the normal build's libraries, for its replay binaries
 out="$STAP_ROOT/build_fuzz"
 mkdir -p "$out"
+# Targets linked with instrumented libraries are kept apart (CMake caches where it found each package).
+targets_dir="$out/targets${STAP_FUZZ_INSTRUMENT:+_instrumented}"
 
 if [ -n "${STAP_FUZZ_INSTRUMENT:-}" ]; then
   log "instrumenting ${STAP_FUZZ_INSTRUMENT} (clang, coverage, ASan, UBSan) into build_fuzz/ws"
@@ -64,13 +67,13 @@ if [ -n "${STAP_FUZZ_INSTRUMENT:-}" ]; then
 fi
 
 if [ "${FUZZ_NO_BUILD:-0}" = "1" ]; then
-  log "FUZZ_NO_BUILD=1: using the targets already in build_fuzz/targets"
+  log "FUZZ_NO_BUILD=1: using the targets already in ${targets_dir#"$STAP_ROOT"/}"
 else
-  log "building the libFuzzer targets (build_fuzz/targets)"
-  cmake -S fuzz -B "$out/targets" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
+  log "building the libFuzzer targets (${targets_dir#"$STAP_ROOT"/})"
+  cmake -S fuzz -B "$targets_dir" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
     -DCMAKE_BUILD_TYPE=Release >"$out/cmake.log" 2>&1 || die "cmake failed (see build_fuzz/cmake.log)"
   # shellcheck disable=SC2046
-  cmake --build "$out/targets" -j"${FUZZ_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done) \
+  cmake --build "$targets_dir" -j"${FUZZ_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done) \
     >"$out/build.log" 2>&1 || die "build failed (see build_fuzz/build.log)"
 fi
 [ "$build_only" -eq 1 ] && exit 0
@@ -94,7 +97,7 @@ for t in $targets; do
   [ -d "$regressions" ] && dirs+=("$regressions")
   logfile="$out/$t.log"
   rc=0
-  "$out/targets/fuzz_$t" -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb=4096 \
+  "$targets_dir/fuzz_$t" -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$artifacts" "${dirs[@]}" >"$logfile" 2>&1 || rc=$?
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$logfile" | tail -1)"
   rate="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$logfile" | tail -1)"
@@ -112,7 +115,7 @@ for t in $targets; do
   fi
   slowest="-"
   if [ -x "build/stap_fuzz/fuzz_$t" ]; then
-    slowest="$("build/stap_fuzz/fuzz_$t" "$corpus" "$seeds" 2>/dev/null | sed -n 's/.*slowest \([0-9.]* ms\).*/\1/p')" || slowest="?"
+    slowest="$(LD_LIBRARY_PATH="$normal_ld" "build/stap_fuzz/fuzz_$t" "$corpus" "$seeds" 2>/dev/null | sed -n 's/.*slowest \([0-9.]* ms\).*/\1/p')" || slowest="?"
   fi
   line="$(printf '%-20s %12s %10s %12s  %s' "$t" "${execs:-?}" "${rate:-?}" "${slowest:--}" "$result")"
   echo "$line"
