@@ -9,6 +9,7 @@
 #      write the request, the echo server never sees it.
 set -euo pipefail
 root="$1"
+. "$(dirname "$0")/workspace.sh"
 work="$(mktemp -d)"
 pids=()
 cleanup() { for p in ${pids[@]+"${pids[@]}"}; do kill -INT "$p" 2>/dev/null || true; done; rm -rf "$work"; }
