@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer variant of the fuzz targets (fuzz/, clang with -fsanitize=fuzzer,address,undefined) in
+# Builds the libFuzzer variant of the fuzz targets (src/stap_fuzz/, clang with -fsanitize=fuzzer,address,undefined) in
 # build_fuzz/ and runs one target or all of them, each for SECONDS, printing the executions of each and any
-# crash. A crashing, leaking or timed-out input is copied to fuzz/regressions/<target>/, which the normal
+# crash. A crashing, leaking or timed-out input is copied to src/stap_fuzz/regressions/<target>/, which the normal
 # build's replay tests (ctest fuzz_replay_<target>) run from then on.
 #
 #   launch_scripts/fuzz.sh [TARGET|all] [SECONDS]     (defaults: all, 60)
@@ -12,7 +12,7 @@
 # not instrumented unless STAP_FUZZ_INSTRUMENT names packages ("stap_core stap_symbolic"), which are then
 # rebuilt with clang, coverage and the sanitizers into build_fuzz/ws and used in place of install/'s.
 # New inputs the fuzzer finds go to build_fuzz/corpus/<target>/ (not committed); the committed seeds in
-# fuzz/corpus/<target>/ are read, never written. One input must take under FUZZ_TIMEOUT seconds (default 1:
+# src/stap_fuzz/corpus/<target>/ are read, never written. One input must take under FUZZ_TIMEOUT seconds (default 1:
 # libFuzzer's limits are whole seconds); the slowest input of the corpus is measured afterwards with the
 # normal build's replay binary, against the 100 ms budget.
 set -euo pipefail
@@ -24,7 +24,7 @@ if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
 fi
 
 cd "$STAP_ROOT"
-targets_of() { sed -n 's/^  \([a-z_]*\) ".*/\1/p' fuzz/CMakeLists.txt; }
+targets_of() { sed -n 's/^  \([a-z_]*\) ".*/\1/p' src/stap_fuzz/CMakeLists.txt; }
 if [ "${1:-}" = "--list" ]; then
   targets_of
   exit 0
@@ -70,7 +70,7 @@ if [ "${FUZZ_NO_BUILD:-0}" = "1" ]; then
   log "FUZZ_NO_BUILD=1: using the targets already in ${targets_dir#"$STAP_ROOT"/}"
 else
   log "building the libFuzzer targets (${targets_dir#"$STAP_ROOT"/})"
-  cmake -S fuzz -B "$targets_dir" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
+  cmake -S src/stap_fuzz -B "$targets_dir" -DCMAKE_CXX_COMPILER=clang++ -DSTAP_FUZZ_SANITIZE=ON -DBUILD_TESTING=OFF \
     -DCMAKE_BUILD_TYPE=Release >"$out/cmake.log" 2>&1 || die "cmake failed (see build_fuzz/cmake.log)"
   # shellcheck disable=SC2046
   cmake --build "$targets_dir" -j"${FUZZ_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done) \
@@ -91,8 +91,8 @@ for t in $targets; do
   artifacts="$out/artifacts/$t/"
   rm -rf "$artifacts"  # only this run's findings are reported and copied
   mkdir -p "$corpus" "$artifacts"
-  seeds="fuzz/corpus/$t"
-  regressions="fuzz/regressions/$t"
+  seeds="src/stap_fuzz/corpus/$t"
+  regressions="src/stap_fuzz/regressions/$t"
   dirs=("$corpus" "$seeds")
   [ -d "$regressions" ] && dirs+=("$regressions")
   logfile="$out/$t.log"

@@ -26,7 +26,7 @@ std::string Choices::to_string() const {
 void YamlReader::reject_unknown_keys() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& entry : node_) {
-    // A key that is a mapping or a list (`? [a, b]: 1`) has no name to look up (found by fuzz/targets).
+    // A key that is a mapping or a list (`? [a, b]: 1`) has no name to look up (found by src/stap_fuzz/targets).
     if (!entry.first.IsScalar()) {
       throw ConfigError(path_, "a key must be a name, got " + detail::describe_node(entry.first));
     }

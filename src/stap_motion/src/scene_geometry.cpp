@@ -78,7 +78,7 @@ std::vector<LinkGeometry> object_geometry(const SceneObject& object) {
       const double sx = s.box_size.x() > 0 ? s.box_size.x() : kRackSize[0];
       const double sy = s.box_size.y() > 0 ? s.box_size.y() : kRackSize[1];
       const double sz = s.box_size.z() > 0 ? s.box_size.z() : kRackSize[2];
-      // Legs of negative height would abort the process inside ODE (found by fuzz/targets/motion_requests).
+      // Legs of negative height would abort the process inside ODE (found by src/stap_fuzz/targets/motion_requests).
       if (!(sz > 2 * t)) {
         throw InvalidArgumentError("rack '" + n + "' needs a box_size z above " + std::to_string(2 * t) +
                                    " m (its top plate and bars)");

@@ -38,13 +38,13 @@ void validate_objects(const std::vector<SceneObject>& objects) {
     }
     if (o.kind == ObjectKind::kTable) ++tables;
     // The legs of a rack lower than its top plate and bars would have a negative height, and ODE aborts the
-    // process when the world is built (found by fuzz/targets/sim_requests); 0 or less means the default.
+    // process when the world is built (found by src/stap_fuzz/targets/sim_requests); 0 or less means the default.
     if (o.kind == ObjectKind::kRack && o.state.box_size.z() > 0.0 && !(o.state.box_size.z() > 2 * kRackThickness)) {
       throw InvalidSceneError("rack '" + o.name + "' needs a box_size z above " + std::to_string(2 * kRackThickness) +
                               " m (its top plate and bars)");
     }
     // Shape features outside [1 mm, 10 m] give bodies whose mass or inertia ODE refuses by aborting the process
-    // (dMassCheck in dBodySetMass; found by fuzz/targets/sim_requests). Zero (or less) means the default shape.
+    // (dMassCheck in dBodySetMass; found by src/stap_fuzz/targets/sim_requests). Zero (or less) means the default shape.
     for (const double v : {o.state.box_size.x(), o.state.box_size.y(), o.state.box_size.z(), o.state.head_length,
                            o.state.handle_length}) {
       if (v > 0.0 && !(v >= kMinFeatureSize && v <= kMaxFeatureSize)) {

@@ -5,7 +5,7 @@
 /// The code fastddsgen 2.3 generates catches only NotEnoughMemoryException in deserialize(); a payload with
 /// an unknown encapsulation kind, or a bool byte other than 0 or 1, throws fastcdr's BadParamException through
 /// the DataReader's thread and terminates the process (eProsima/Fast-DDS#3422, Fast-DDS-Gen#168; found by
-/// fuzz/targets/cdr_requests.cpp). Participant::topic() wraps every type in this class, so one bad packet on a
+/// src/stap_fuzz/targets/cdr_requests.cpp). Participant::topic() wraps every type in this class, so one bad packet on a
 /// request topic is a dropped sample, not a dead component.
 
 #include <fastcdr/exceptions/Exception.h>

@@ -1,7 +1,7 @@
 // Writes the seed corpora of every target into OUTDIR/<target>/ from the committed configuration: a scene
 // generated from config/tasks/hook_reach_1.yaml, its skeleton, the defaults of the components' parameters,
 // and tiny model, buffer and shard files written by the libraries themselves. Run once by hand when a format
-// changes (the seeds are committed):  stap_fuzz_make_seeds fuzz/corpus
+// changes (the seeds are committed):  stap_fuzz_make_seeds src/stap_fuzz/corpus
 // Text seeds are copies of committed files (tasks, TAMP problems, presets, PDDL domains with their problems).
 
 #include <opencv2/imgcodecs.hpp>

@@ -72,7 +72,7 @@ foreach(i RANGE 0 ${last} 2)
     add_executable(fuzz_${name} targets/${name}.cpp src/replay_main.cpp)
   endif()
   target_link_libraries(fuzz_${name} PRIVATE stap_fuzz_support ${libs})
-  target_compile_definitions(fuzz_${name} PRIVATE STAP_FUZZ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
+  target_compile_definitions(fuzz_${name} PRIVATE STAP_FUZZ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
   _stap_apply_flags(fuzz_${name})
   if(NOT STAP_FUZZ_SANITIZE AND BUILD_TESTING)
     add_test(NAME fuzz_replay_${name}
@@ -88,7 +88,7 @@ if(NOT STAP_FUZZ_SANITIZE)
     motion_server::motion_server_components skill_server::skill_server_components
     planner_server::planner_server_components task_planner_server::task_planner_server_components stap_nn::stap_nn
     stap_perception::stap_perception_synthetic opencv_imgcodecs)
-  target_compile_definitions(stap_fuzz_make_seeds PRIVATE STAP_FUZZ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
+  target_compile_definitions(stap_fuzz_make_seeds PRIVATE STAP_FUZZ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
   _stap_apply_flags(stap_fuzz_make_seeds)
 endif()
 
