@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <random>
 
 #include "sim_server/conversions.hpp"
@@ -86,38 +85,8 @@ TEST_F(SimServerTest, SetStateThenExecuteAPick) {
   EXPECT_EQ(world().held_object(), box);
 }
 
-TEST_F(SimServerTest, BadCallsAreRejectedAndLeaveTheWorld) {
-  start(81);
-  ASSERT_EQ(set_world(pick_snapshot()).status().code(), msg::STATUS_OK);
-  const auto before = world();
-  struct Case {
-    std::string skill;
-    std::vector<std::string> arguments;
-    std::array<double, 4> action;
-    std::string words;
-  };
-  const std::vector<Case> cases = {
-      {"fly", {"red_box", "table"}, {0, 0, 0, 0}, "fly"},
-      {"pick", {"red_box"}, {0, 0, 0, 0}, "argument"},
-      {"pick", {"unicorn", "table"}, {0, 0, 0, 0}, "unicorn"},
-      {"pick", {"red_box", "table"}, {0, 0, 2.0, 0}, "action[2]"},
-      {"pick", {"red_box", "table"}, {std::nan(""), 0, 0, 0}, "action[0]"},
-  };
-  for (const auto& c : cases) {
-    const auto reply = execute(c.skill, c.arguments, c.action);
-    EXPECT_EQ(reply.status().code(), msg::STATUS_INVALID_ARGUMENT) << c.skill;
-    EXPECT_NE(reply.status().message().find(c.words), std::string::npos) << reply.status().message();
-  }
-  auto bad_state = to_message(pick_snapshot());
-  bad_state.state().objects()[1].box_size().x(std::nan(""));
-  msg::SetStateRequest request;
-  request.snapshot(bad_state);
-  const auto rejected = call<msg::SetStateRequestPubSubType, msg::SetStateReplyPubSubType>("set_world_state", request);
-  EXPECT_EQ(rejected.status().code(), msg::STATUS_INVALID_ARGUMENT);
-  const auto after = world();
-  EXPECT_EQ(after.state().objects(), before.state().objects()) << "rejected calls changed the world";
-  EXPECT_EQ(after.held_object(), before.held_object());
-}
+// Bad calls (INVALID_ARGUMENT, the world left as it was) are checked by the robot contract suite, which
+// sim_server passes (components/robot_contract).
 
 TEST_F(SimServerTest, ObservationOnlyPutsTheArmHome) {
   start(82);
