@@ -24,6 +24,7 @@ set -euo pipefail
 
 die() { printf '[security.sh] error: %s\n' "$*" >&2; exit 1; }
 usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+bad_usage() { printf '[security.sh] error: %s\n' "$*" >&2; exit 2; }  # what was asked is malformed
 
 # The demo graph's participants: kind (component | identity), name, and the component types or the
 # serves/calls of a program (stapctl calls everything and echoes any topic).
@@ -177,13 +178,13 @@ create_keystore() {
   local identities=()
   while [ "$#" -gt 0 ]; do
     case "$1" in
-      --identity) [ "$#" -ge 4 ] || die "expected --identity NAME SERVES CALLS, got '$*'"
+      --identity) [ "$#" -ge 4 ] || bad_usage "expected --identity NAME SERVES CALLS, got '$*'"
                   identities+=("identity $2 $3 $4"); shift 4 ;;
-      --component) [ "$#" -ge 3 ] || die "expected --component NAME TYPE[=NAME][,...], got '$*'"
+      --component) [ "$#" -ge 3 ] || bad_usage "expected --component NAME TYPE[=NAME][,...], got '$*'"
                    identities+=("component $2 $3"); shift 3 ;;
-      --topics) [ "$#" -ge 3 ] || die "expected --topics NAME FILE, got '$*'"
+      --topics) [ "$#" -ge 3 ] || bad_usage "expected --topics NAME FILE, got '$*'"
                 identities+=("topics $2 $(cd "$(dirname "$3")" && pwd)/$(basename "$3")"); shift 3 ;;
-      *) die "unknown option '$1' (--component, --topics, --identity)" ;;
+      *) bad_usage "unknown option '$1' (--component, --topics, --identity)" ;;
     esac
   done
   [ "${#identities[@]}" -gt 0 ] || mapfile -t identities < <(default_identities)
@@ -228,5 +229,5 @@ YAML
 case "${1:-}" in
   create-keystore) shift; create_keystore "$@" ;;
   -h|--help|"") usage ;;
-  *) die "unknown command '$1' (create-keystore)" ;;
+  *) bad_usage "unknown command '$1' (create-keystore)" ;;
 esac
