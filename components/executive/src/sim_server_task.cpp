@@ -17,8 +17,8 @@ Reply SimServerTask::checked(Reply reply, const char* call) const {
   return reply;
 }
 
-std::uint64_t SimServerTask::servers_matched() const {
-  return reset_.servers_matched() + get_.servers_matched() + set_.servers_matched() + execute_.servers_matched();
+std::array<std::uint64_t, 4> SimServerTask::servers_matched() const {
+  return {reset_.servers_matched(), get_.servers_matched(), set_.servers_matched(), execute_.servers_matched()};
 }
 
 SimServerTask::SimServerTask(std::shared_ptr<stap::dds::Participant> participant, const std::string& service,
@@ -69,8 +69,13 @@ stap::TaskStepOutcome SimServerTask::execute(const stap::SkeletonStep& step, con
 }
 
 std::string SimServerTask::lost() const {
-  if (world_servers_ > 0 && servers_matched() != world_servers_) {
-    return "sim_server '" + service_ + "' was restarted during the solve (the new one does not have its world)";
+  if (world_servers_) {
+    const std::array<std::uint64_t, 4> now = servers_matched();
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      if ((*world_servers_)[i] > 0 && now[i] != (*world_servers_)[i]) {
+        return "sim_server '" + service_ + "' was restarted during the solve (the new one does not have its world)";
+      }
+    }
   }
   const bool lost = execute_.server_lost() || reset_.server_lost() || get_.server_lost() || set_.server_lost();
   if (!lost) return "";

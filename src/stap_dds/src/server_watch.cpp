@@ -1,5 +1,7 @@
 #include "stap_dds/server_watch.hpp"
 
+#include <algorithm>
+
 namespace stap::dds {
 
 void ServerWatch::matched(const Guid& writer) {
@@ -15,7 +17,11 @@ void ServerWatch::unmatched(const Guid& writer) {
   // An unknown writer (no handle in the status) may be any of them.
   const bool unknown = writer == Guid::unknown();
   for (auto& [id, call] : calls_) {
-    if (call.lost.empty() && (unknown || call.servers.count(writer))) {
+    // Lost only when no server that had the request is left: a restarted server can be matched while the old
+    // one's lease still runs, and it answers.
+    const bool one_left = std::any_of(call.servers.begin(), call.servers.end(),
+                                      [this](const Guid& g) { return writers_.count(g) > 0; });
+    if (call.lost.empty() && (unknown || (call.servers.count(writer) && !one_left))) {
       const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - call.sent);
       call.lost = "the server of '" + service_ + "' left the graph (it died or shut down) " +
                   std::to_string(ms.count()) + " ms into the call";

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <array>
+#include <optional>
+
 /// A sim_server as the planners' stap::TaskSimulator: snapshot() is `<sim>/get_world_state`, restore() is
 /// `<sim>/set_world_state`, execute() is `<sim>/execute_primitive`; reset() generates a task's scene.
 
@@ -36,7 +39,7 @@ class SimServerTask : public stap::TaskSimulator {
   /// The world of the solve is set up: a sim_server that appears from now on does not have it.
   void mark_world() { world_servers_ = servers_matched(); }
   /// A new solve: no world set up yet.
-  void forget_world() { world_servers_ = 0; }
+  void forget_world() { world_servers_.reset(); }
 
   const std::string& service() const { return service_; }
   void set_timeout(std::chrono::milliseconds timeout) { options_.timeout = timeout; }
@@ -46,10 +49,13 @@ class SimServerTask : public stap::TaskSimulator {
   using Client = stap::dds::ServiceClient<Req, Rep>;
   template <class Reply>
   Reply checked(Reply reply, const char* call) const;
-  std::uint64_t servers_matched() const;
+  /// Reply writers matched so far, per client (reset, get, set, execute).
+  std::array<std::uint64_t, 4> servers_matched() const;
 
   std::shared_ptr<stap::dds::Participant> participant_;
-  std::uint64_t world_servers_ = 0;  // servers_matched() at mark_world; 0: not marked
+  // servers_matched() at mark_world; empty: not marked. A client that had matched no server by then (its
+  // discovery still under way, slower with DDS Security) matching one later is not a restart.
+  std::optional<std::array<std::uint64_t, 4>> world_servers_;
   std::string service_;
   stap::dds::CallOptions options_;
   mutable Client<stap::msg::ResetRequestPubSubType, stap::msg::ResetReplyPubSubType> reset_;
