@@ -15,7 +15,7 @@ find_package(task_planner_server REQUIRED)
 find_package(perception_server REQUIRED)
 
 stap_add_library(executive_components
-  SOURCES src/sim_server_task.cpp src/remote_planner.cpp src/solve_support.cpp src/candidates.cpp src/executive.cpp
+  SOURCES src/sim_server_task.cpp src/remote_planner.cpp src/solve_support.cpp src/executive.cpp
           src/solve_v2.cpp src/perception_source.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_planning::stap_planning stap_render::stap_render
               sim_server::sim_server_components planner_server::planner_server_components

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stap_planning/candidates.hpp"
 #include "stap_planning/execution.hpp"
 #include "stap_sim/simulator.hpp"
 #include "stap_sim/simulator_task.hpp"
@@ -81,32 +82,6 @@ std::set<std::string> ood_objects(const task_planner_server::TampProblem& proble
     }
   }
   return ood;
-}
-
-// Hands the plan that won to the first step of the execution, then plans as usual (closed loop).
-class WinnerFirst : public planning::Planner {
- public:
-  WinnerFirst(planning::Planner& inner, planning::PlanResult winner) : inner_(inner), winner_(std::move(winner)) {}
-  std::string name() const override { return inner_.name(); }
-  planning::PlanResult plan(const planning::PlanningProblem& problem, const planning::PlanningTermination& termination,
-                            std::uint64_t seed, const planning::ProgressCallback& progress) override {
-    if (first_) {
-      first_ = false;
-      return winner_;
-    }
-    return inner_.plan(problem, termination, seed, progress);
-  }
-
- private:
-  planning::Planner& inner_;
-  planning::PlanResult winner_;
-  bool first_ = true;
-};
-
-double uncertainty(const planning::PlanResult& plan) {
-  double sum = 0.0;
-  for (const double s : plan.q_std) sum += s;
-  return sum;
 }
 
 }  // namespace
@@ -216,26 +191,19 @@ TampRecord run_tamp_episode(const task_planner_server::TampProblem& problem, con
   std::unique_ptr<planning::Planner> planner = planning::make_planner(method, context.preset, models);
   std::vector<planning::PlanResult> plans;
   for (const auto& steps : skeletons) {
-    if (!plans.empty() && method == "greedy") break;
+    if (!plans.empty() && !planning::plans_every_candidate(method)) break;
     plans.push_back(planner->plan(planning::make_planning_problem(scene.snapshot, steps, models), {}, r.seed));
     const planning::PlanResult& p = plans.back();
     r.geometric_time_s += p.planning_time_s;
     r.candidate_scores += (r.candidate_scores.empty() ? "" : " ") +
-                          (p.has_plan() ? fixed(p.predicted_success, 3) + "/" + fixed(uncertainty(p), 3) : "-");
+                          (p.has_plan() ? fixed(p.predicted_success, 3) + "/" + fixed(planning::plan_uncertainty(p), 3) : "-");
   }
-  // The winner: the highest predicted success; SCOD policy CEM breaks ties by the lower summed Q std.
-  for (int i = 0; i < static_cast<int>(plans.size()); ++i) {
-    const planning::PlanResult& p = plans[static_cast<std::size_t>(i)];
-    if (!p.has_plan()) continue;
-    if (r.chosen < 0) {
-      r.chosen = i;
-      continue;
-    }
-    const planning::PlanResult& best = plans[static_cast<std::size_t>(r.chosen)];
-    const bool tie_won = method == "scod_policy_cem" && p.predicted_success == best.predicted_success &&
-                         uncertainty(p) < uncertainty(best);
-    if (p.predicted_success > best.predicted_success || tie_won) r.chosen = i;
+  // The winner: the executive's rule (stap_planning/candidates.hpp).
+  std::vector<planning::CandidateScore> scores;
+  for (const planning::PlanResult& p : plans) {
+    scores.push_back({p.has_plan(), p.predicted_success, planning::plan_uncertainty(p)});
   }
+  r.chosen = planning::choose_candidate(scores, planning::breaks_ties_by_uncertainty(method));
 
   auto execute = [&](const std::vector<SkeletonStep>& steps, planning::Planner& with) {
     sim::Simulator simulator;
@@ -255,7 +223,7 @@ TampRecord run_tamp_episode(const task_planner_server::TampProblem& problem, con
       for (const std::string& a : s.arguments) r.touches_ood = r.touches_ood || ood.count(a) > 0;
     }
     r.predicted_success = plans[static_cast<std::size_t>(r.chosen)].predicted_success;
-    WinnerFirst winner(*planner, plans[static_cast<std::size_t>(r.chosen)]);
+    planning::ReusedFirstPlan winner(*planner, plans[static_cast<std::size_t>(r.chosen)]);
     r.success = execute(steps, winner);
   }
   const std::vector<SkeletonStep> given = correct_skeleton(problem.name, r.in_reach);

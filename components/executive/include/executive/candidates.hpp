@@ -1,52 +1,18 @@
 #pragma once
 
 /// @file
-/// Choosing among the candidate skeletons of a goal (reference §4.2, eval_tamp.py): every candidate is
-/// planned (greedy stops after the first), the one with the highest predicted success wins, SCOD policy CEM
-/// breaks ties by lower uncertainty (the reference's lexicographic (p_success, −uncertainty)); the winner is
-/// then executed without planning its first step twice.
+/// The executive's choice among candidate skeletons is stap_planning's (stap_planning/candidates.hpp), the same
+/// rule `stap_eval tamp` uses.
 
-#include <string>
-#include <vector>
-
-#include "stap_planning/planner.hpp"
+#include "stap_planning/candidates.hpp"
 
 namespace executive {
 
-struct CandidateScore {
-  bool has_plan = false;
-  double predicted_success = 0.0;
-  double uncertainty = 0.0;  ///< Σ_t q_std of the plan
-};
-
-/// Whether `method` plans every candidate (false for greedy: the first skeleton is taken as it is).
-bool plans_every_candidate(const std::string& method);
-/// Whether `method` breaks ties of predicted success by lower uncertainty (scod_policy_cem).
-bool breaks_ties_by_uncertainty(const std::string& method);
-
-/// The winner's index: the highest predicted success among the candidates with a plan; equal successes go
-/// to the lower uncertainty when `by_uncertainty`, else (and then) to the earlier candidate. −1 when no
-/// candidate has a plan.
-int choose_candidate(const std::vector<CandidateScore>& candidates, bool by_uncertainty);
-
-/// The uncertainty of a plan: Σ_t q_std (0 without an uncertainty model).
-double plan_uncertainty(const stap::planning::PlanResult& plan);
-
-/// A planner whose first plan() returns a plan made before (the winning candidate's, for the same start and
-/// skeleton) and whose later calls go to `inner`: closed-loop execution starts from the plan that won.
-class ReusedFirstPlan : public stap::planning::Planner {
- public:
-  ReusedFirstPlan(stap::planning::Planner& inner, stap::planning::PlanResult first)
-      : inner_(inner), first_(std::move(first)) {}
-  std::string name() const override { return inner_.name(); }
-  stap::planning::PlanResult plan(const stap::planning::PlanningProblem& problem,
-                                  const stap::planning::PlanningTermination& termination, std::uint64_t seed,
-                                  const stap::planning::ProgressCallback& progress = {}) override;
-
- private:
-  stap::planning::Planner& inner_;
-  stap::planning::PlanResult first_;
-  bool used_ = false;
-};
+using stap::planning::breaks_ties_by_uncertainty;
+using stap::planning::CandidateScore;
+using stap::planning::choose_candidate;
+using stap::planning::plan_uncertainty;
+using stap::planning::plans_every_candidate;
+using stap::planning::ReusedFirstPlan;
 
 }  // namespace executive

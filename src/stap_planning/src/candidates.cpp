@@ -1,8 +1,8 @@
-#include "executive/candidates.hpp"
+#include "stap_planning/candidates.hpp"
 
 #include <numeric>
 
-namespace executive {
+namespace stap::planning {
 
 bool plans_every_candidate(const std::string& method) { return method != "greedy"; }
 
@@ -26,13 +26,13 @@ int choose_candidate(const std::vector<CandidateScore>& candidates, bool by_unce
   return best;
 }
 
-double plan_uncertainty(const stap::planning::PlanResult& plan) {
+double plan_uncertainty(const PlanResult& plan) {
   return std::accumulate(plan.q_std.begin(), plan.q_std.end(), 0.0);
 }
 
-stap::planning::PlanResult ReusedFirstPlan::plan(const stap::planning::PlanningProblem& problem,
-                                                 const stap::planning::PlanningTermination& termination,
-                                                 std::uint64_t seed, const stap::planning::ProgressCallback& progress) {
+PlanResult ReusedFirstPlan::plan(const PlanningProblem& problem,
+                                                 const PlanningTermination& termination,
+                                                 std::uint64_t seed, const ProgressCallback& progress) {
   if (!used_) {
     used_ = true;
     return first_;
@@ -40,4 +40,4 @@ stap::planning::PlanResult ReusedFirstPlan::plan(const stap::planning::PlanningP
   return inner_.plan(problem, termination, seed, progress);
 }
 
-}  // namespace executive
+}  // namespace stap::planning
