@@ -47,7 +47,7 @@ _stapctl() {
   for ((i = 1; i < COMP_CWORD; i++)); do
     word="${COMP_WORDS[i]}"
     case "$word" in
-      --timeout | --domain | --count | --seed | --method | --preset | --budget | --render | --executive | --component | --params) ((i++)) ;;
+      --timeout | --domain | --count | --seed | --method | --preset | --budget | --render | --executive | --resend-after-restart | --component | --params) ((i++)) ;;
       -*) ;;
       *)
         if [ -z "$command" ]; then
@@ -61,7 +61,7 @@ _stapctl() {
     esac
   done
   case "$prev" in
-    --timeout | --domain | --count | --seed | --budget | --method | --preset | --executive) return ;;
+    --timeout | --domain | --count | --seed | --budget | --method | --preset | --executive | --resend-after-restart) return ;;
     --render) mapfile -t COMPREPLY < <(compgen -d -- "$cur"); return ;;
     --params) mapfile -t COMPREPLY < <(compgen -f -- "$cur"); return ;;
     --component) return ;;
@@ -71,7 +71,7 @@ _stapctl() {
     case "$command" in
       echo) options+=" --count" ;;
       topics) options+=" --component --params" ;;
-      solve) options+=" --problem --goal --pddl-domain --max-depth --max-skeletons --seed --method --preset --budget --no-execute --open-loop --render --executive" ;;
+      solve) options+=" --problem --goal --pddl-domain --max-depth --max-skeletons --seed --method --preset --budget --no-execute --open-loop --render --executive --resend-after-restart" ;;
     esac
     mapfile -t COMPREPLY < <(compgen -W "$options" -- "$cur")
     return

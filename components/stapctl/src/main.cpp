@@ -13,7 +13,7 @@
 //   stapctl lifecycle get COMPONENT               print the lifecycle state
 //   stapctl lifecycle set COMPONENT TRANSITION    configure | activate | deactivate | cleanup | shutdown
 //   stapctl solve TASK [--seed N] [--method M] [--preset P] [--budget N] [--no-execute] [--open-loop]
-//                 [--timeout S] [--render DIR] [--executive NAME]
+//                 [--timeout S] [--render DIR] [--executive NAME] [--resend-after-restart S]
 //                                                 plan (and execute) a task through the executive; prints the
 //                                                 plan and the predicted and actual outcome of every step
 //   stapctl solve [TASK] --goal GOAL | --problem NAME [--pddl-domain D] [--max-depth N] [--max-skeletons N] ...
@@ -62,6 +62,7 @@ struct Options {
   std::vector<std::string> topic_components;  // topics --component
   std::string parameter_file;                 // topics --params
   stapctl::SolveOptions solve;
+  double resend_after_restart_s = 0;    // solve --resend-after-restart
 };
 
 std::string full_topic_name(const std::string& name) {
@@ -304,6 +305,7 @@ int lifecycle_set(const Options& options) {
 int solve(const Options& options) {
   stapctl::SolveOptions solve = options.solve;
   solve.domain_id = options.domain_id;
+  solve.resend_after_restart = std::chrono::milliseconds(static_cast<std::int64_t>(options.resend_after_restart_s * 1000));
   if (options.timeout_given) solve.plan_timeout = options.timeout;
   return stapctl::run_solve(solve);
 }
@@ -391,6 +393,12 @@ void add_commands(stap::cli::Program& program, Options& o) {
   solve_command.option("--render", s.render_directory, "the executive writes PNG frames of the execution to DIR")
       .value_name("DIR");
   solve_command.option("--executive", s.executive, "the executive component's name");
+  solve_command.option("--resend-after-restart", o.resend_after_restart_s,
+                       "after UNAVAILABLE or no reply, wait up to S s for the executive to be active again and "
+                       "resend the request with the same header (a journalled executive answers it aborted or "
+                       "with its reply)")
+      .range(0, 86400)
+      .value_name("S");
   solve_command.footer(
       "With --goal or --problem the task planner proposes the candidate skeletons; every one is planned and the\n"
       "highest predicted success is executed (the candidates are printed, * marks the winner).\n"

@@ -10,6 +10,7 @@
 #include "stap_interfaces/msg/PlannerPubSubTypes.h"
 #include "stap_interfaces/msg/SolveV2PubSubTypes.h"
 #include "stap_interfaces/yaml_codec.hpp"
+#include "resend.hpp"
 #include "typed_call.hpp"
 
 namespace stapctl {
@@ -51,6 +52,10 @@ typename ReplyPubSub::type call(const SolveOptions& options, const std::string& 
                                 const typename RequestPubSub::type& request) {
   // --timeout bounds every plan; the call waits for all of them and the execution.
   const std::chrono::milliseconds wait = options.plan_timeout ? *options.plan_timeout * 20 + 60000ms : 600000ms;
+  if (options.resend_after_restart.count() > 0) {
+    return call_with_resend<RequestPubSub, ReplyPubSub>(options.domain_id, options.executive, service, request, wait,
+                                                        options.resend_after_restart);
+  }
   return typed_call<RequestPubSub, ReplyPubSub>(options.domain_id, service, request, wait);
 }
 
@@ -142,6 +147,7 @@ int solve_goal(const SolveOptions& options) {
   request.max_skeletons(static_cast<std::uint32_t>(options.max_skeletons));
   const auto reply = call<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
       options, options.executive + "/solve_v2", request);
+  if (reply.solve_status() == msg::SOLVE_STATUS_ABORTED) std::printf("solve status: aborted\n");
   if (const int code = report(reply.status())) return code;
   const std::string scene = !reply.problem().empty() ? reply.problem() : !reply.task().empty() ? reply.task() : "the current scene";
   std::printf("solve goal %s over %s seed %llu: %s (%s preset), %s\n", reply.goal().c_str(), scene.c_str(),

@@ -19,6 +19,9 @@ struct SolveOptions {
   bool plan_only = false, open_loop = false;
   int domain_id = 0;
   std::optional<std::chrono::milliseconds> plan_timeout;  ///< --timeout: every plan's time limit
+  /// --resend-after-restart: after UNAVAILABLE or TIMEOUT, wait this long for the executive to be active again
+  /// and resend the request with the same header (resend.hpp); zero: never.
+  std::chrono::milliseconds resend_after_restart{0};
 };
 
 /// Exit status: 0 when the executive answered, 1 for an error status or no answer, 2 for bad usage.
