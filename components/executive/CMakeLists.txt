@@ -16,7 +16,7 @@ find_package(perception_server REQUIRED)
 
 stap_add_library(executive_components
   SOURCES src/sim_server_task.cpp src/remote_planner.cpp src/solve_support.cpp src/executive.cpp
-          src/solve_v2.cpp src/perception_source.cpp
+          src/solve_v2.cpp src/perception_source.cpp src/journal.cpp src/journal_codec.cpp
   PUBLIC_DEPS stap_dds::stap_dds stap_planning::stap_planning stap_render::stap_render
               sim_server::sim_server_components planner_server::planner_server_components
               task_planner_server::task_planner_server_components perception_server::perception_server_components
@@ -26,6 +26,7 @@ stap_add_executable(executive_main SOURCES src/executive_main.cpp
 
 include(CTest)
 stap_add_gtests(SOURCES test/test_executive.cpp test/test_executive_goal.cpp test/test_candidates.cpp
+                      test/test_journal.cpp
                 LIBS executive_components TIMEOUT 300)
 if(BUILD_TESTING)
   foreach(t test_executive test_executive_goal)

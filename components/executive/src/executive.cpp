@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "executive/journal_codec.hpp"
 #include "executive/remote_planner.hpp"
 #include "executive/sim_server_task.hpp"
 #include "planner_server/conversions.hpp"
@@ -27,6 +28,19 @@ Executive::~Executive() { shut_down(); }
 
 stap::dds::TransitionResult Executive::on_configure() {
   const ExecutiveConfig config = parameters_copy(config_);
+  // The journal is read before the services exist, so the first resend already finds its entry.
+  if (!config.journal_dir.empty()) {
+    try {
+      journal_ = std::make_unique<Journal>(config.journal_dir, kJournalKeep, validate_solve_entry,
+                                           [this](const std::string& message) { log(message); });
+    } catch (const std::exception& e) {
+      return stap::dds::TransitionResult::failure("journal_dir " + config.journal_dir + ": " + e.what());
+    }
+    const Journal::Recovery& r = journal_->recovery();
+    log("journal " + config.journal_dir + ": " + std::to_string(r.aborted) + " aborted, " + std::to_string(r.done) +
+        " finished, " + std::to_string(r.rejected.size()) + " rejected, " + std::to_string(r.interrupted_writes) +
+        " interrupted writes removed");
+  }
   progress_ = std::make_unique<stap::dds::Publisher<msg::PlanProgressPubSubType>>(
       participant(), stap::dds::topic_name(name() + "/progress"), stap::dds::QosPreset::kEvents);
   result_ = std::make_unique<stap::dds::Publisher<msg::SolveReplyPubSubType>>(
@@ -36,9 +50,19 @@ stap::dds::TransitionResult Executive::on_configure() {
   stap::dds::ServiceOptions queue;
   queue.queue_capacity = static_cast<std::size_t>(config.queue_capacity);
   solve_ = create_service<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
-      name() + "/solve", [this](const msg::SolveRequest& r) { return solve(r); }, queue);
+      name() + "/solve",
+      [this](const msg::SolveRequest& r) {
+        return journalled<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
+            journal_.get(), "solve", r, [this](const msg::SolveRequest& q) { return solve(q); });
+      },
+      queue);
   solve_v2_ = create_service<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
-      name() + "/solve_v2", [this](const msg::SolveRequestV2& r) { return solve_v2(r); }, queue);
+      name() + "/solve_v2",
+      [this](const msg::SolveRequestV2& r) {
+        return journalled<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
+            journal_.get(), "solve_v2", r, [this](const msg::SolveRequestV2& q) { return solve_v2(q); });
+      },
+      queue);
   cancel_service_ = create_service<msg::CancelRequestPubSubType, msg::CancelReplyPubSubType>(
       name() + "/cancel", [this](const msg::CancelRequest& r) { return run_.cancel(r); });
   return stap::dds::TransitionResult::ok();
@@ -63,6 +87,7 @@ stap::dds::TransitionResult Executive::on_cleanup() {
   cancel_service_.reset();
   solve_v2_.reset();
   solve_.reset();
+  journal_.reset();  // after the services: no handler runs any more
   result_v2_.reset();
   result_.reset();
   progress_.reset();

@@ -5,6 +5,7 @@
 #include <mutex>
 #include <string>
 
+#include "executive/journal.hpp"
 #include "executive/sim_server_task.hpp"
 #include "planner_server/cancellable_run.hpp"
 #include "stap_core/config.hpp"
@@ -31,6 +32,7 @@ struct ExecutiveConfig {
   std::string perception_camera = "synthetic";    ///< synthetic: render sim_server's world; source: the server's frames
   bool perception_noise = true;                   ///< the synthetic camera's noise model
   double perception_call_timeout_s = 30.0;
+  std::string journal_dir;  ///< "" = no journal; read when the executive is configured (journal.hpp)
 
   template <class Archive>
   void serialize(Archive& a) {
@@ -55,6 +57,9 @@ struct ExecutiveConfig {
     a.field("perception_noise", perception_noise, "the synthetic camera's noise model (off: exact images)");
     a.field("perception_call_timeout_s", perception_call_timeout_s, "timeout of every perceive call",
             Range{0.1, 3600});
+    a.field("journal_dir", journal_dir,
+            "directory of the request journal (accepted solves; after a restart a resend of one is answered "
+            "aborted, or its reply); empty: no journal; read at configure");
   }
 };
 
@@ -73,7 +78,10 @@ struct ExecutiveConfig {
 /// SolveReply, latched) and rt/stap/<name>/result_v2 (the last SolveReplyV2, latched). Solves of both
 /// versions run one at a time; up to queue_capacity wait per service, more get UNAVAILABLE. Bad
 /// requests (unknown task, method, preset or skill, wrong arity, objects not in the scene, budgets or
-/// timeouts out of range) get INVALID_ARGUMENT.
+/// timeouts out of range) get INVALID_ARGUMENT. With journal_dir set, every solve and solve_v2 request that
+/// starts is journalled (journal.hpp): after a restart on the same journal_dir, a resend (same header) of a
+/// request the previous run had not finished is answered aborted (UNAVAILABLE, SOLVE_STATUS_ABORTED), and of
+/// one it had finished, its reply (the last kJournalKeep).
 class Executive : public stap::dds::Component {
  public:
   explicit Executive(stap::dds::ComponentOptions options);
@@ -90,7 +98,11 @@ class Executive : public stap::dds::Component {
   /// know the server that left the graph (SimServerTask::lost) and need no discovery per solve.
   SimServerTask& sim_task(const ExecutiveConfig& config);
 
+  /// Finished and aborted requests the journal keeps for resends (as many as a service caches in memory).
+  static constexpr std::size_t kJournalKeep = 32;
+
   ExecutiveConfig config_;
+  std::unique_ptr<Journal> journal_;  // set in on_configure when journal_dir is; before the services exist
   std::mutex solving_;  // one solve at a time across solve and solve_v2 (one sim_server, one cancel flag)
   planner_server::CancellableRun run_;
   std::unique_ptr<SimServerTask> sim_;  // under solving_
