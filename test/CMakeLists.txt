@@ -54,6 +54,9 @@ if(BUILD_TESTING)
   # 10 solves with 2 random kills of a supervised graph (launch_scripts/fault_run.sh): every request answered.
   add_test(NAME faults_every_request_answered COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_faults.sh ${ROOT})
   set_tests_properties(faults_every_request_answered PROPERTIES TIMEOUT 150 ENVIRONMENT "STAP_DOMAIN_ID=86")
+  # The executive SIGKILLed mid-solve and restarted on the same journal_dir: the resent request is answered aborted.
+  add_test(NAME executive_journal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_executive_journal.sh ${ROOT})
+  set_tests_properties(executive_journal PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=152")
   # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
   add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
     ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)
