@@ -8,6 +8,8 @@
 #include "stap_core/errors.hpp"
 #include "stap_nn/dynamics_model.hpp"
 #include "stap_nn/ensemble.hpp"
+#include "stap_nn/scod_cache.hpp"
+#include "stap_nn/thread_pool.hpp"
 #include "stap_nn/skill_model.hpp"
 
 namespace stap::nn {
@@ -41,10 +43,31 @@ const std::vector<SkillSignature>& table_skill_signatures() {
   return signatures;
 }
 
+const std::vector<std::string>& library_uncertainty_names() {
+  static const std::vector<std::string> names{"none", "ensemble", "critic_heads", "scod"};
+  return names;
+}
+
+std::string library_uncertainty_name(LibraryUncertainty uncertainty) {
+  return library_uncertainty_names().at(static_cast<std::size_t>(uncertainty));
+}
+
+LibraryUncertainty parse_library_uncertainty(const std::string& name) {
+  const auto& names = library_uncertainty_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw InvalidArgumentError("unknown uncertainty model '" + name + "' (known: " + known + ")");
+  }
+  return static_cast<LibraryUncertainty>(it - names.begin());
+}
+
 std::unique_ptr<SkillLibrary> SkillLibrary::load(const std::string& directory, const SkillLibraryOptions& options) {
   auto library = std::unique_ptr<SkillLibrary>(new SkillLibrary());
   library->directory_ = directory;
   library->options_ = options;
+  std::unique_ptr<ThreadPool> scod_pool;  // made when the first skill's factors need fitting
   for (const std::string& name : options.skills) {
     const auto& table = table_skill_signatures();
     const auto sig = std::find_if(table.begin(), table.end(), [&](const SkillSignature& s) { return s.name == name; });
@@ -83,6 +106,15 @@ std::unique_ptr<SkillLibrary> SkillLibrary::load(const std::string& directory, c
                                  " Q-head; the heads' spread needs at least two");
       }
       s->uncertainty = std::make_unique<QEnsemble>(s->rollout.critics);
+      s->rollout.uncertainty = s->uncertainty.get();
+    } else if (options.uncertainty == LibraryUncertainty::kScod) {
+      if (!scod_pool) scod_pool = std::make_unique<ThreadPool>(std::max(1, options.scod_threads));
+      const std::string cache = options.scod_cache.empty() ? default_scod_cache_directory() : options.scod_cache;
+      ScodCacheEntry entry =
+          load_or_fit_scod(name, s->rollout.critics, base + kScodCalibrationFile, options.scod, cache, scod_pool.get());
+      s->scod_cache_file = entry.file;
+      s->scod_regenerated = entry.regenerated;
+      s->uncertainty = std::make_unique<ScodCritic>(s->rollout.critics, std::move(entry.factors), options.scod.prior_scale);
       s->rollout.uncertainty = s->uncertainty.get();
     }
     library->skills_.push_back(std::move(s));
