@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "executive/executive.hpp"
@@ -201,6 +202,53 @@ TEST(Journal, CorruptAndForeignFilesAreReportedByNameAndMovedAside) {
   // What is left: the lock, the rejected files and the one good entry.
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{".lock", "rejected", good}));
   EXPECT_TRUE(journal.find(kKey));
+}
+
+// Every truncation and many single-bit flips of a good entry: opening the journal never throws, and the file
+// is either kept (its bytes still make a valid entry under its name, e.g. a changed order) or moved aside.
+TEST(Journal, EveryTruncationAndBitFlipOfAnEntryIsKeptWholeOrRejectedNeverACrash) {
+  TempDir dir;
+  msg::SolveReply reply;
+  reply.header().client_id("01.0f.aa.bb.1");
+  reply.header().sequence_number(7);
+  reply.task("hook_reach_1");
+  JournalEntry good;
+  good.key = kKey;
+  good.state = JournalState::kDone;
+  good.order = 12;
+  good.reply = to_cdr<msg::SolveReplyPubSubType>(reply);
+  const std::string bytes = encode_journal_entry(good);
+  const std::string name = journal_file_name(kKey);
+  std::vector<std::string> variants;
+  for (std::size_t n = 0; n < bytes.size(); ++n) variants.push_back(bytes.substr(0, n));
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    for (const unsigned char bit : {0x01, 0x80}) {
+      std::string flipped = bytes;
+      flipped[i] = static_cast<char>(flipped[i] ^ bit);
+      variants.push_back(flipped);
+    }
+  }
+  std::size_t kept = 0, rejected = 0;
+  fs::create_directories(dir.path() / "j");
+  for (const std::string& variant : variants) {
+    // One directory for all (a directory per variant made the test wait seconds on rmdir in this VM).
+    fs::remove(dir.path() / "j" / "rejected" / name);
+    spit(dir.path() / "j" / name, variant);
+    Reports reports;
+    std::unique_ptr<Journal> journal;
+    ASSERT_NO_THROW(journal = std::make_unique<Journal>(dir.path() / "j", 32, validate_solve_entry, reports.sink()));
+    if (journal->find(kKey)) {
+      ++kept;
+      EXPECT_TRUE(reports.lines.empty());
+      EXPECT_EQ(journal->find(kKey)->reply, good.reply);  // the checksum covers the bytes a resend gets
+    } else {
+      ++rejected;
+      EXPECT_EQ(journal->recovery().rejected.size(), 1u);
+      EXPECT_TRUE(fs::exists(dir.path() / "j" / "rejected" / name));
+    }
+  }
+  EXPECT_EQ(kept + rejected, variants.size());
+  EXPECT_GT(rejected, variants.size() * 9 / 10);
 }
 
 TEST(Journal, ASecondExecutiveCannotOpenTheSameDirectory) {
