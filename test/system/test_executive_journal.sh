@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The executive killed mid-solve loses nothing: with journal_dir set, the solve it was running is on disk; the
-# executive started again on the same journal_dir reports it aborted (and a corrupt file in the journal by name,
-# moved aside, without failing), and the client that resends the request (stapctl solve --resend-after-restart)
-# gets STATUS_UNAVAILABLE "aborted: ..." — not a timeout, not silence. The restarted executive serves the next
-# solve and journals it as done.
+# The executive killed mid-solve loses nothing: with journal_dir set, the requests it had accepted (a solve
+# running, a solve_v2 waiting behind it) are on disk; the executive started again on the same journal_dir
+# reports them aborted (and a corrupt file in the journal by name, moved aside, without failing), and the
+# clients that resend them (stapctl solve --resend-after-restart) get STATUS_UNAVAILABLE "aborted: ..." (solve_v2:
+# SOLVE_STATUS_ABORTED) — not a timeout, not silence. The restarted executive serves the next solve and
+# journals it as done.
 #   test_executive_journal.sh ROOT
 set -euo pipefail
 root="$1"
@@ -51,23 +52,31 @@ planning_graph_wait_for_line "$work/container.log" "active: planner task_planner
 planning_graph_wait_for_line "$work/executive1.log" "active: executive" 30
 grep -q "journal $journal: 0 aborted" "$work/executive1.log" || { cat "$work/executive1.log"; fail "no journal opened"; }
 
-# A solve whose plans take 4 s each (the paper preset with a 4 s limit), killed once the journal holds it as
-# accepted. (The limit bounds the plan the planner goes on with for the dead executive: the restarted one's
-# next solve waits for it.)
+# A solve whose plans take 4 s each (the paper preset with a 4 s limit), and a solve_v2 of a TAMP problem
+# waiting behind it, killed once the journal holds both as accepted. (The limit bounds the plan the planner
+# goes on with for the dead executive: the restarted one's next solve waits for it.)
+wait_for_accepted() {  # GLOB WHAT
+  local deadline=$((SECONDS + 20))
+  # shellcheck disable=SC2086  # $1 is a glob
+  until grep -qs "^state accepted" $1; do
+    [ "$SECONDS" -lt "$deadline" ] || { cat "$work"/*.err "$work/executive1.log"; fail "$2 was not journalled"; }
+    sleep 0.1
+  done
+}
 stapctl solve hook_reach_1 --seed 0 --preset paper --timeout 4 --resend-after-restart 30 >"$work/solve.out" 2>"$work/solve.err" &
 solve=$!
-deadline=$((SECONDS + 20))
-until grep -qs "^state accepted" "$journal"/solve_*.entry; do
-  [ "$SECONDS" -lt "$deadline" ] || { cat "$work/solve.err" "$work/executive1.log"; fail "the solve was not journalled"; }
-  sleep 0.1
-done
-entry="$(basename "$(grep -ls "^state accepted" "$journal"/solve_*.entry)")"
+wait_for_accepted "$journal/solve_[0-9a-f]*.entry" "the solve"  # (client ids are hex: not solve_v2_)
+entry="$(basename "$(grep -ls "^state accepted" "$journal"/solve_[0-9a-f]*.entry)")"
+stapctl solve --problem hook_reach_tamp --seed 1 --resend-after-restart 30 >"$work/solve_v2.out" 2>"$work/solve_v2.err" &
+solve_v2=$!
+wait_for_accepted "$journal/solve_v2_*.entry" "the solve_v2"
 sleep 1  # well into planning
 kill -0 "$solve" 2>/dev/null || { cat "$work/solve.out" "$work/solve.err"; fail "the solve ended before the kill"; }
+kill -0 "$solve_v2" 2>/dev/null || { cat "$work/solve_v2.out" "$work/solve_v2.err"; fail "the solve_v2 ended before the kill"; }
 killed="$(now)"
 kill -KILL "$executive"
 { wait "$executive"; } 2>/dev/null || true  # (without bash's "Killed" line)
-echo "executive killed mid-solve; journal entry $entry"
+echo "executive killed mid-solve; journal entries $entry and $(basename "$journal"/solve_v2_*.entry)"
 
 # Garbage in the journal (a foreign file, a truncated entry): reported by name, moved aside, no crash.
 printf 'not an entry\n' >"$journal/garbage.entry"
@@ -76,7 +85,7 @@ head -c 40 "$journal/$entry" >"$journal/solve_truncated.entry"
 executive_main --name executive --params "$work/params.yaml" >"$work/executive2.log" 2>&1 &
 pids+=($!)
 planning_graph_wait_for_line "$work/executive2.log" "active: executive" 30
-grep -q "journal $journal: 1 aborted, 0 finished, 2 rejected" "$work/executive2.log" ||
+grep -q "journal $journal: 2 aborted, 0 finished, 2 rejected" "$work/executive2.log" ||
   { cat "$work/executive2.log"; fail "the restarted executive did not recover the journal"; }
 for name in garbage.entry solve_truncated.entry; do
   grep -q "journal entry '$name' rejected" "$work/executive2.log" || { cat "$work/executive2.log"; fail "$name not reported"; }
@@ -94,9 +103,15 @@ grep -q "STATUS_UNAVAILABLE: aborted: the executive stopped" "$work/solve.err" |
   { cat "$work/solve.err"; fail "the resend was not answered aborted"; }
 grep -q "^state aborted" "$journal/$entry" || fail "the entry is not marked aborted on disk"
 echo "resend answered after ${took} s: $(tail -n 1 "$work/solve.err")"
+status=0
+wait "$solve_v2" || status=$?
+[ "$status" -eq 1 ] || { cat "$work/solve_v2.out" "$work/solve_v2.err"; fail "stapctl (solve_v2) exited $status, not 1"; }
+grep -q "^solve status: aborted" "$work/solve_v2.out" || { cat "$work/solve_v2.out"; fail "solve_v2 not SOLVE_STATUS_ABORTED"; }
+grep -q "STATUS_UNAVAILABLE: aborted:" "$work/solve_v2.err" || { cat "$work/solve_v2.err"; fail "solve_v2 not answered aborted"; }
+echo "solve_v2 resend: $(cat "$work/solve_v2.out")"
 
 # The restarted executive serves the next request and journals it as done.
 stapctl solve hook_reach_1 --seed 0 --no-execute >"$work/next.out" 2>&1 || { cat "$work/next.out"; fail "no solve after the restart"; }
-grep -lqs "^state done" "$journal"/solve_*.entry || fail "the served solve is not journalled as done"
+grep -lqs "^state done" "$journal"/solve_[0-9a-f]*.entry || fail "the served solve is not journalled as done"
 echo "the next solve is served: $(grep '^plan:' "$work/next.out")"
 echo "executive journal system test passed"
