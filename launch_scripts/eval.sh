@@ -5,7 +5,7 @@
 #
 # Stages (each `stap_eval run` into the same directory, so the report covers them all):
 #   1. policy_cem and greedy, 100 instances per task
-#   2. policy_shooting, random_cem, random_shooting, scod_policy_cem, lcb_policy_cem, 30 instances per task
+#   2. policy_shooting, random_cem, random_shooting, ensemble_policy_cem, lcb_policy_cem, 30 instances per task
 #   3. oracle on hook_reach_1 and constrained_packing_1, 30 instances
 # Resumable: episodes live in $STAP_EVAL_DIR (default out/eval) as CSV rows; re-running the same command after a
 # kill runs only the missing ones. Then the report (summary.csv, summary.md, task_success.png,
@@ -29,7 +29,7 @@ run() { stap_eval run --out "$out" --workers "$workers" --command "$command" "$@
 log "stage 1/3: policy_cem, greedy × 9 tasks × $main_instances instances -> $out"
 run --methods policy_cem,greedy --instances "$main_instances" "$@"
 log "stage 2/3: the other planners × 9 tasks × $other_instances instances"
-run --methods policy_shooting,random_cem,random_shooting,scod_policy_cem,lcb_policy_cem --instances "$other_instances" "$@"
+run --methods policy_shooting,random_cem,random_shooting,ensemble_policy_cem,lcb_policy_cem --instances "$other_instances" "$@"
 log "stage 3/3: oracle on hook_reach_1 and constrained_packing_1 × $other_instances instances"
 run --methods oracle --tasks hook_reach_1,constrained_packing_1 --instances "$other_instances" "$@"
 

@@ -36,7 +36,7 @@ stap_add_executable(stap_eval
   SOURCES src/stap_eval_main.cpp src/stap_eval_run.cpp src/stap_eval_report.cpp src/evaluation.cpp src/process_pool.cpp
     src/evaluation_charts.cpp src/progress_bar.cpp src/stap_eval_options.cpp src/stap_eval_shards.cpp
     src/stap_eval_shard_runner.cpp src/stap_eval_shard.cpp src/stap_eval_merge.cpp
-    src/stap_eval_tamp.cpp src/tamp_evaluation.cpp src/tamp_report.cpp
+    src/stap_eval_tamp.cpp src/tamp_evaluation.cpp src/tamp_report.cpp src/method_libraries.cpp
   LIBS task_planner_server::task_planner_server_pddl stap_symbolic::stap_symbolic stap_cli::stap_cli stap_planning::stap_planning stap_sim::stap_sim stap_nn::stap_nn stap_core::stap_core opencv_imgcodecs
     opencv_imgproc
   PCH ${STAP_PCH_CORE} <Eigen/Dense> <nlohmann/json.hpp>)

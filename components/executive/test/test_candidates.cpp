@@ -19,6 +19,7 @@ TEST(Candidates, HighestPredictedSuccessWinsAndTiesFollowTheMethod) {
   // Lexicographic: success first, uncertainty only among equals.
   EXPECT_EQ(choose_candidate({{true, 0.6, 0.9}, {true, 0.5, 0.0}}, true), 0);
   EXPECT_TRUE(breaks_ties_by_uncertainty("scod_policy_cem"));
+  EXPECT_TRUE(breaks_ties_by_uncertainty("ensemble_policy_cem"));
   EXPECT_FALSE(breaks_ties_by_uncertainty("policy_cem"));
   EXPECT_FALSE(plans_every_candidate("greedy"));
   EXPECT_TRUE(plans_every_candidate("policy_cem"));

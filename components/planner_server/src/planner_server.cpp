@@ -22,8 +22,8 @@ stap::dds::TransitionResult PlannerServer::on_configure() {
   try {
     if (config.skills == "in_process") {
       nn::SkillLibraryOptions options;
-      options.uncertainty = config.uncertainty == "ensemble" ? nn::LibraryUncertainty::kEnsemble
-                                                             : nn::LibraryUncertainty::kNone;
+      options.uncertainty = nn::parse_library_uncertainty(config.uncertainty);
+      options.scod_cache = config.scod_cache;
       library_ = nn::SkillLibrary::load(config.library_directory, options);
       pool_ = std::make_unique<nn::ThreadPool>(config.num_threads);
       stap::planning::LibrarySkillModels::Options models;

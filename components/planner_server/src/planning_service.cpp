@@ -67,10 +67,7 @@ msg::PlanReply PlanningService::plan(const msg::PlanRequest& request, const std:
   }
   const planning::PlanningProblem problem =
       planning::make_planning_problem(start, skeleton_from_message(request.skeleton(), "skeleton"), models_);
-  if (planning::method_needs_uncertainty(method, settings) && !models_.has_uncertainty(problem)) {
-    throw InvalidArgumentError("method '" + method + "' needs an uncertainty model of every skill of the skeleton" +
-                               " (parameter uncertainty: ensemble, or a skill_server that has one)");
-  }
+  planning::check_method_uncertainty(method, settings, models_, problem);
   planning::PlanningTermination termination;
   termination.time_limit(request.timeout_s() > 0 ? request.timeout_s() : config_.default_timeout_s);
   if (request.sample_budget() > 0) termination.sample_budget(request.sample_budget());

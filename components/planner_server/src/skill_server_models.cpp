@@ -1,5 +1,7 @@
 #include "planner_server/skill_server_models.hpp"
 
+#include <algorithm>
+
 #include "planner_server/conversions.hpp"
 #include "sim_server/conversions.hpp"
 #include "stap_core/errors.hpp"
@@ -55,6 +57,21 @@ const nn::SkillSignature& SkillServerModels::signature(const std::string& skill)
   }
   throw stap::NotFoundError("unknown skill '" + skill + "' (skill_server '" + options_.service + "' serves: " +
                             known + ")");
+}
+
+std::string SkillServerModels::uncertainty_model(const planning::PlanningProblem& problem) const {
+  if (!has_uncertainty(problem)) return "none";
+  std::vector<std::string> models;
+  for (const planning::PlanningStep& step : problem.steps) {
+    for (const msg::SkillInfo& s : info().skills()) {
+      if (s.name() == step.call.skill && std::find(models.begin(), models.end(), s.uncertainty()) == models.end()) {
+        models.push_back(s.uncertainty());
+      }
+    }
+  }
+  std::string out;
+  for (const std::string& m : models) out += (out.empty() ? "" : " + ") + m;
+  return out;
 }
 
 bool SkillServerModels::has_uncertainty(const planning::PlanningProblem& problem) const {

@@ -118,6 +118,9 @@ TEST(PlannerServer, AnswersBadRequestsWithInvalidArgumentAndKeepsServing) {
       {"NaN timeout", [nan](msg::PlanRequest& r) { r.timeout_s(nan); }, "timeout_s"},
       {"timeout too long", [](msg::PlanRequest& r) { r.timeout_s(1e6); }, "timeout_s"},
       {"no state", [](msg::PlanRequest& r) { r.initial_snapshot(msg::WorldSnapshot()); }, "no objects"},
+      // Loaded without an uncertainty model: neither filter runs on a std it does not have.
+      {"SCOD filter", [](msg::PlanRequest& r) { r.method("scod_policy_cem"); }, "the scod std"},
+      {"ensemble filter", [](msg::PlanRequest& r) { r.method("ensemble_policy_cem"); }, "the ensemble std"},
   };
   for (const Case& c : cases) {
     msg::PlanRequest request = hook_reach_request();

@@ -18,7 +18,8 @@ namespace {
 
 nn::SkillLibraryOptions library_options(const SkillServerConfig& config) {
   nn::SkillLibraryOptions o;
-  o.uncertainty = config.uncertainty == "ensemble" ? nn::LibraryUncertainty::kEnsemble : nn::LibraryUncertainty::kNone;
+  o.uncertainty = nn::parse_library_uncertainty(config.uncertainty);
+  o.scod_cache = config.scod_cache;
   return o;
 }
 

@@ -1,6 +1,6 @@
 // skill_server's services in-process: the rollout equals the library's reference rollout on the converted
 // scene, the policy rollout and PolicyAction agree, bad input is rejected naming the field, and a library
-// whose manifest does not match is refused with the reason.
+// whose manifest does not match is refused with the reason, and the uncertainty model is chosen by name.
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 #include "skill_server/skill_service.hpp"
 #include "stap_core/errors.hpp"
 #include "stap_core/normalization.hpp"
+#include "stap_nn/file_io.hpp"
 
 namespace skill_server {
 namespace {
@@ -129,6 +130,29 @@ TEST(SkillService, RefusesAMismatchedLibraryWithTheReason) {
   }
   c.library_directory = ::testing::TempDir() + "/no_such_library";
   EXPECT_ANY_THROW(SkillService{c});
+}
+
+// The uncertainty model is chosen by name: an unknown one is a ConfigError listing the four; scod on a
+// library without calibration subsets says how to draw them.
+TEST(SkillService, UncertaintyIsChosenByName) {
+  SkillServerConfig c;
+  try {
+    stap::config::load_config(YAML::Load("uncertainty: scod_ensemble"), c);
+    ADD_FAILURE() << "an unknown uncertainty model was accepted";
+  } catch (const stap::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("critic_heads"), std::string::npos) << e.what();
+  }
+  stap::config::load_config(YAML::Load("uncertainty: scod"), c);
+  EXPECT_EQ(c.uncertainty, "scod");
+  SkillServerConfig scod = config_for("lib_no_calibration");
+  scod.uncertainty = "scod";
+  scod.scod_cache = ::testing::TempDir() + "/scod_cache";
+  try {
+    SkillService service(scod);
+    ADD_FAILURE() << "SCOD loaded without a calibration subset";
+  } catch (const stap::nn::FileFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("--method scod"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 //   install/stap_apps/lib/stap_apps/bench_planning [--benchmark_filter=...]
 //
 // Arguments: the task (0 hook_reach_1 and 1 constrained_packing_1, 4 steps; 2 constrained_packing_3 and
-// 3 rearrangement_push_3, 8 steps), the method (0 policy_cem, 1 scod_policy_cem: the uncertainty filter over
+// 3 rearrangement_push_3, 8 steps), the method (0 policy_cem, 1 ensemble_policy_cem: the uncertainty filter over
 // the ensemble std, 2 greedy) and the rollout threads. Each iteration plans the next of 8 prepared scenes
 // (instances 0–7) with the cpu preset; the time per iteration is the time per plan. Counter: mean predicted
 // success of the plans.
@@ -25,7 +25,7 @@ namespace planning = stap::planning;
 
 const std::vector<std::string> kTasks{"hook_reach_1", "constrained_packing_1", "constrained_packing_3",
                                       "rearrangement_push_3"};
-const std::vector<std::string> kMethods{"policy_cem", "scod_policy_cem", "greedy"};
+const std::vector<std::string> kMethods{"policy_cem", "ensemble_policy_cem", "greedy"};
 constexpr int kScenes = 8;
 
 const stap::nn::SkillLibrary& library() {

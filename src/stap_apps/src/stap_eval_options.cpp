@@ -35,6 +35,9 @@ void add_eval_work_options(cli::Command& c, EvalWorkOptions& o, const std::strin
   c.option("--first-instance", o.first_instance, "first instance; instance i uses scene seed i").range(0, 1e9);
   c.option("--preset", o.preset, "planner preset: cpu or paper, or a .yaml file").value_name("NAME|FILE");
   c.option("--models", o.models, "skill library directory").env("STAP_MODELS_DIR").value_name("DIR");
+  c.option("--scod-cache", o.scod_cache,
+           "SCOD factor cache of scod_policy_cem (empty: $STAP_SCOD_CACHE, $XDG_CACHE_HOME/stap/scod, ~/.cache/stap/scod)")
+      .value_name("DIR");
   c.threads(o.threads, "rollout threads per process");
   c.option("--tasks-dir", o.tasks_dir, "where the task files are (empty: the usual search)").value_name("DIR");
   c.option("--command", o.command, "the command recorded for the result (empty: this command line)")

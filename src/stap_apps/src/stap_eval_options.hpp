@@ -19,13 +19,14 @@ struct EvalWorkOptions {
   int first_instance = 0;
   std::string preset = "cpu";
   std::string models = "models";
+  std::string scod_cache;  ///< "" = nn::default_scod_cache_directory()
   int threads = 1;
   std::string tasks_dir;
   std::string command;
   bool quiet = false;
 };
 
-/// --tasks, --methods, --instances, --first-instance, --preset, --models, --threads, --tasks-dir, --command,
+/// --tasks, --methods, --instances, --first-instance, --preset, --models, --scod-cache, --threads, --tasks-dir, --command,
 /// --quiet on `c`; `instances_help` says what --instances counts there.
 void add_eval_work_options(cli::Command& c, EvalWorkOptions& o, const std::string& instances_help);
 

@@ -134,7 +134,9 @@ int eval_run(Options o, const std::string& command_line) {
   const EvaluationTasks tasks = load_evaluation_tasks(expand_tasks(w.tasks), w.tasks_dir);
   const std::vector<std::string> methods = without_repeats(w.methods);
   const planning::PlannerPreset preset = planning::load_planner_preset(w.preset);
-  nn::SkillLibrary::load(w.models);
+  // Loads every library the methods need; SCOD factors missing from the cache are fitted here, once, before
+  // the workers (which would each fit them) start.
+  (void)MethodLibraries(w.models, methods, preset, w.scod_cache);
   fs::create_directories(o.out);
   for (const auto& entry : fs::directory_iterator(o.out)) {
     const std::string name = entry.path().filename().string();
@@ -159,7 +161,7 @@ int eval_run(Options o, const std::string& command_line) {
   const auto started = std::chrono::steady_clock::now();
   ProcessPoolCallbacks callbacks;
   callbacks.work = [&](const WorkerContext& worker) {
-    ShardRunner runner(w.models, w.preset, methods, w.threads, tasks);
+    ShardRunner runner(w.models, w.preset, methods, w.threads, tasks, w.scod_cache);
     std::uint32_t index = 0;
     while (worker.next_item(index)) {
       runner.run(planned.at(index).directory, planned.at(index).work, w.command,

@@ -63,7 +63,7 @@ int eval_shard(ShardOptions o, const std::string& command_line) {
   } else if (foreign_directory(o.out)) {
     throw cli::UsageError("--out " + o.out + " exists and holds files that are not a shard's");
   }
-  ShardRunner runner(w.models, w.preset, methods, w.threads, tasks);
+  ShardRunner runner(w.models, w.preset, methods, w.threads, tasks, w.scod_cache);
   const long total = static_cast<long>(work_keys(work).size());
   long finished = 0;
   const auto started = std::chrono::steady_clock::now();

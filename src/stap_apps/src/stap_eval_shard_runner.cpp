@@ -17,28 +17,15 @@ EvaluationTasks load_evaluation_tasks(const std::vector<std::string>& tasks, con
   return out;
 }
 
-namespace {
-
-nn::SkillLibraryOptions library_options(const std::vector<std::string>& methods, const planning::PlannerPreset& preset) {
-  nn::SkillLibraryOptions options;
-  for (const std::string& m : methods) {
-    if (planning::method_needs_uncertainty(m, preset)) options.uncertainty = nn::LibraryUncertainty::kEnsemble;
-  }
-  return options;
-}
-
-}  // namespace
-
 ShardRunner::ShardRunner(const std::string& models, const std::string& preset, const std::vector<std::string>& methods,
-                         int threads, const EvaluationTasks& tasks)
+                         int threads, const EvaluationTasks& tasks, const std::string& scod_cache)
     : tasks_(tasks),
       preset_(planning::load_planner_preset(preset)),
-      library_(nn::SkillLibrary::load(models, library_options(methods, preset_))),
+      libraries_(models, methods, preset_, scod_cache),
       pool_(threads) {}
 
 bool ShardRunner::run(const std::string& directory, const ShardWork& work, const std::string& command,
                       const std::function<void(const EpisodeKey&)>& on_episode) {
-  EvaluationContext context{library_.get(), preset_, &pool_};
   std::vector<EpisodeRecord> records;
   std::vector<SkippedEpisode> skipped;
   // Instance-major, as the rows of one instance share its scene seed.
@@ -48,6 +35,7 @@ bool ShardRunner::run(const std::string& directory, const ShardWork& work, const
       if (g == generators_.end()) g = generators_.emplace(task, sim::SceneGenerator(tasks_.specs.at(task))).first;
       for (const std::string& method : work.methods) {
         try {
+          const EvaluationContext context{&libraries_.library(method), preset_, &pool_};
           records.push_back(run_episode(g->second, method, i, context));
         } catch (const sim::SceneGenerationError& e) {
           std::cerr << directory << ": " << task << " instance " << i << ": " << e.what() << "\n";

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "method_libraries.hpp"
 #include "stap_eval_shards.hpp"
 #include "stap_nn/skill_library.hpp"
 #include "stap_nn/thread_pool.hpp"
@@ -27,9 +28,9 @@ EvaluationTasks load_evaluation_tasks(const std::vector<std::string>& tasks, con
 
 class ShardRunner {
  public:
-  /// Loads the library (with the ensemble when one of `methods` needs it) and the preset.
+  /// Loads the preset and the libraries `methods` plan with (MethodLibraries).
   ShardRunner(const std::string& models, const std::string& preset, const std::vector<std::string>& methods,
-              int threads, const EvaluationTasks& tasks);
+              int threads, const EvaluationTasks& tasks, const std::string& scod_cache = "");
 
   const planning::PlannerPreset& preset() const { return preset_; }
 
@@ -41,7 +42,7 @@ class ShardRunner {
  private:
   const EvaluationTasks& tasks_;
   planning::PlannerPreset preset_;
-  std::unique_ptr<nn::SkillLibrary> library_;
+  MethodLibraries libraries_;
   nn::ThreadPool pool_;
   std::map<std::string, sim::SceneGenerator> generators_;
 };

@@ -14,6 +14,7 @@
 #include "stap_cli/cli.hpp"
 #include "stap_eval_commands.hpp"
 #include "stap_planning/planner_presets.hpp"
+#include "method_libraries.hpp"
 #include "tamp_evaluation.hpp"
 
 namespace stap::apps {
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 struct Options {
   std::string out;
   std::vector<std::string> problems{"hook_reach_tamp", "constrained_packing_tamp"};
-  std::vector<std::string> methods{"greedy", "policy_cem", "scod_policy_cem"};
+  std::vector<std::string> methods{"greedy", "policy_cem", "ensemble_policy_cem"};
   int instances = 100;
   int first_instance = 0;
   std::string shard;  ///< "K/N"
@@ -32,6 +33,7 @@ struct Options {
   bool report_only = false;
   std::string preset = "cpu";
   std::string models = "models";
+  std::string scod_cache;
   std::string pddl_dir;
   int threads = 1;
   std::string command;
@@ -78,13 +80,8 @@ int eval_tamp(Options o, const std::string& command_line) {
   std::vector<task_planner_server::TampProblem> problems;
   for (const std::string& p : o.problems) problems.push_back(task_planner_server::load_tamp_problem(p, o.pddl_dir));
   const planning::PlannerPreset preset = planning::load_planner_preset(o.preset);
-  nn::SkillLibraryOptions library_options;
-  for (const std::string& m : o.methods) {
-    if (planning::method_needs_uncertainty(m, preset)) library_options.uncertainty = nn::LibraryUncertainty::kEnsemble;
-  }
-  const auto library = nn::SkillLibrary::load(o.models, library_options);
+  const MethodLibraries libraries(o.models, o.methods, preset, o.scod_cache);
   nn::ThreadPool pool(o.threads);
-  const EvaluationContext context{library.get(), preset, &pool};
 
   fs::create_directories(dir);
   std::set<std::tuple<std::string, std::string, int>> done;
@@ -103,6 +100,7 @@ int eval_tamp(Options o, const std::string& command_line) {
       for (const std::string& method : o.methods) {
         if (done.count({problem.name, method, i})) continue;
         try {
+          const EvaluationContext context{&libraries.library(method), preset, &pool};
           const TampRecord r = run_tamp_episode(problem, method, i, !o.no_given, context);
           rows << to_csv_row(r) << "\n" << std::flush;
           ++ran;
@@ -131,7 +129,7 @@ void add_eval_tamp_command(cli::Command& program) {
   c.option("--problems", o->problems, "TAMP problems of config/pddl (comma-separated)").delimiter(',').value_name("LIST");
   c.option("--methods", o->methods, "methods (comma-separated)")
       .delimiter(',')
-      .choices({"greedy", "policy_cem", "scod_policy_cem"});
+      .choices({"greedy", "policy_cem", "ensemble_policy_cem", "scod_policy_cem"});
   c.option("--instances", o->instances, "instances per problem and method (the reference: 100)").range(1, 1000000);
   c.option("--first-instance", o->first_instance, "first instance; instance i uses scene seed i").range(0, 1e9);
   c.option("--shard", o->shard, "run the instances i with i mod N = K only (rows in DIR/episodes.K-of-N.csv)")
@@ -140,6 +138,8 @@ void add_eval_tamp_command(cli::Command& program) {
   c.flag("--report-only", o->report_only, "only write the report from DIR's rows");
   c.option("--preset", o->preset, "planner preset: cpu or paper, or a .yaml file").value_name("NAME|FILE");
   c.option("--models", o->models, "skill library directory").env("STAP_MODELS_DIR").value_name("DIR");
+  c.option("--scod-cache", o->scod_cache, "SCOD factor cache of scod_policy_cem (empty: the default)")
+      .value_name("DIR");
   c.option("--pddl-dir", o->pddl_dir, "TAMP problems and domains (empty: the usual search)").value_name("DIR");
   c.threads(o->threads, "rollout threads");
   c.option("--command", o->command, "the command recorded in the report (empty: this command line)").value_name("TEXT");

@@ -6,7 +6,9 @@ namespace stap::planning {
 
 bool plans_every_candidate(const std::string& method) { return method != "greedy"; }
 
-bool breaks_ties_by_uncertainty(const std::string& method) { return method == "scod_policy_cem"; }
+bool breaks_ties_by_uncertainty(const std::string& method) {
+  return method == "scod_policy_cem" || method == "ensemble_policy_cem";
+}
 
 int choose_candidate(const std::vector<CandidateScore>& candidates, bool by_uncertainty) {
   int best = -1;

@@ -22,8 +22,9 @@ PlannerPreset::PlannerPreset() {
   policy_cem.init = "policy";
   policy_cem.initial_sigma = 0.3;
   policy_cem.samples = 1000;
-  scod_policy_cem = policy_cem;
-  scod_policy_cem.objective.uncertainty_filter_per_step = 10;
+  ensemble_policy_cem = policy_cem;
+  ensemble_policy_cem.objective.uncertainty_filter_per_step = 10;
+  scod_policy_cem = ensemble_policy_cem;
   lcb_policy_cem = policy_cem;
   lcb_policy_cem.objective.kind = "lcb";
   oracle = policy_cem;
@@ -33,16 +34,37 @@ PlannerPreset::PlannerPreset() {
 
 const std::vector<std::string>& planner_methods() {
   static const std::vector<std::string> methods{"policy_cem",     "policy_shooting", "random_cem",     "random_shooting",
-                                                "greedy",         "oracle",          "scod_policy_cem", "lcb_policy_cem"};
+                                                "greedy",         "oracle",          "ensemble_policy_cem",
+                                                "scod_policy_cem", "lcb_policy_cem"};
   return methods;
 }
 
 bool method_uses_simulator(const std::string& method) { return method == "oracle"; }
 
+std::string method_uncertainty(const std::string& method, const PlannerPreset& preset) {
+  if (method == "scod_policy_cem" && preset.scod_policy_cem.objective.needs_uncertainty()) return "scod";
+  if (method == "ensemble_policy_cem" && preset.ensemble_policy_cem.objective.needs_uncertainty()) return "ensemble";
+  if (method == "lcb_policy_cem" && preset.lcb_policy_cem.objective.needs_uncertainty()) return "ensemble";
+  return "none";
+}
+
 bool method_needs_uncertainty(const std::string& method, const PlannerPreset& preset) {
-  if (method == "scod_policy_cem") return preset.scod_policy_cem.objective.needs_uncertainty();
-  if (method == "lcb_policy_cem") return preset.lcb_policy_cem.objective.needs_uncertainty();
-  return false;
+  return method_uncertainty(method, preset) != "none";
+}
+
+bool uncertainty_serves(const std::string& required, const std::string& available) {
+  if (required == "none" || required == available) return true;
+  return required == "ensemble" && available == "critic_heads";
+}
+
+void check_method_uncertainty(const std::string& method, const PlannerPreset& preset, const SkillModels& models,
+                              const PlanningProblem& problem) {
+  const std::string required = method_uncertainty(method, preset);
+  const std::string available = models.uncertainty_model(problem);
+  if (uncertainty_serves(required, available)) return;
+  throw InvalidArgumentError("method '" + method + "' plans with the " + required +
+                             " std of every skill of the skeleton, but the skills' uncertainty model is '" +
+                             available + "' (uncertainty: " + required + ", in-process or on the skill_server)");
 }
 
 namespace {
@@ -79,8 +101,8 @@ PlannerPreset load_planner_preset(const std::string& name, const fs::path& dir) 
   } catch (const ConfigError& e) {
     throw ConfigError(e.key(), file.string() + ": " + e.what());
   }
-  for (const CemConfig* c : {&preset.random_cem, &preset.policy_cem, &preset.scod_policy_cem, &preset.lcb_policy_cem,
-                             &preset.oracle}) {
+  for (const CemConfig* c : {&preset.random_cem, &preset.policy_cem, &preset.ensemble_policy_cem,
+                             &preset.scod_policy_cem, &preset.lcb_policy_cem, &preset.oracle}) {
     if (c->elites >= c->samples) throw ConfigError("", file.string() + ": a CEM entry has elites ≥ samples");
   }
   return preset;
@@ -92,6 +114,9 @@ std::unique_ptr<Planner> make_planner(const std::string& method, const PlannerPr
   if (method == "policy_shooting") return std::make_unique<ShootingPlanner>(method, models, preset.policy_shooting);
   if (method == "random_cem") return std::make_unique<CemPlanner>(method, models, preset.random_cem);
   if (method == "policy_cem") return std::make_unique<CemPlanner>(method, models, preset.policy_cem);
+  if (method == "ensemble_policy_cem") {
+    return std::make_unique<CemPlanner>(method, models, preset.ensemble_policy_cem);
+  }
   if (method == "scod_policy_cem") return std::make_unique<CemPlanner>(method, models, preset.scod_policy_cem);
   if (method == "lcb_policy_cem") return std::make_unique<CemPlanner>(method, models, preset.lcb_policy_cem);
   if (method == "greedy") return std::make_unique<GreedyPlanner>(models);

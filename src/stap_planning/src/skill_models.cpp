@@ -91,6 +91,11 @@ bool LibrarySkillModels::has_uncertainty(const PlanningProblem& problem) const {
   return true;
 }
 
+std::string LibrarySkillModels::uncertainty_model(const PlanningProblem& problem) const {
+  // One library has one model for every skill (kEnsemble also where a dataset skill falls back on its heads).
+  return has_uncertainty(problem) ? nn::library_uncertainty_name(library_.options().uncertainty) : "none";
+}
+
 const NormalizationTable& LibrarySkillModels::normalization() const { return library_.options().normalization; }
 
 void LibrarySkillModels::rollout(const PlanningProblem& problem, Eigen::Index batch, const float* actions,

@@ -69,7 +69,9 @@ TEST_F(LibraryPlanning, UncertaintyObjectivesNeedAnUncertaintyModel) {
   const PlanningProblem problem =
       make_planning_problem(hook_reach_scene(), {{"pick", {"hook", "table"}}}, models);
   EXPECT_FALSE(models.has_uncertainty(problem));
-  EXPECT_THROW(make_planner("scod_policy_cem", PlannerPreset{}, models)->plan(problem, {}, 0), InvalidArgumentError);
+  EXPECT_EQ(models.uncertainty_model(problem), "none");
+  EXPECT_THROW(make_planner("ensemble_policy_cem", PlannerPreset{}, models)->plan(problem, {}, 0), InvalidArgumentError);
+  EXPECT_THROW(check_method_uncertainty("scod_policy_cem", PlannerPreset{}, models, problem), InvalidArgumentError);
 }
 
 }  // namespace

@@ -58,5 +58,44 @@ TEST(PlannerPresets, FactoryKnowsEveryMethod) {
   }
 }
 
+// The filter planners' names say whose std they filter by: ensemble_policy_cem the ensemble's (or the
+// Q-heads'), scod_policy_cem SCOD's; both shipped presets have both, and the name of the old meaning
+// (scod_ensemble, say) is no method.
+TEST(PlannerPresets, UncertaintyMethodsNameTheirModel) {
+  for (const std::string& name : {"cpu", "paper"}) {
+    const PlannerPreset p = load_planner_preset(name);
+    EXPECT_GT(p.ensemble_policy_cem.objective.uncertainty_filter_per_step, 0) << name;
+    EXPECT_GT(p.scod_policy_cem.objective.uncertainty_filter_per_step, 0) << name;
+    EXPECT_EQ(method_uncertainty("ensemble_policy_cem", p), "ensemble") << name;
+    EXPECT_EQ(method_uncertainty("scod_policy_cem", p), "scod") << name;
+    EXPECT_EQ(method_uncertainty("lcb_policy_cem", p), "ensemble") << name;
+    EXPECT_EQ(method_uncertainty("policy_cem", p), "none") << name;
+  }
+  EXPECT_TRUE(uncertainty_serves("ensemble", "critic_heads"));
+  EXPECT_FALSE(uncertainty_serves("scod", "ensemble"));
+  EXPECT_FALSE(uncertainty_serves("ensemble", "scod"));
+  EXPECT_TRUE(uncertainty_serves("none", "none"));
+
+  PlannerPreset preset;
+  test::ToyModels models;  // its q_std is "ensemble"
+  const PlanningProblem problem = test::toy_problem();
+  EXPECT_NO_THROW(check_method_uncertainty("ensemble_policy_cem", preset, models, problem));
+  EXPECT_NO_THROW(check_method_uncertainty("policy_cem", preset, models, problem));
+  try {
+    check_method_uncertainty("scod_policy_cem", preset, models, problem);
+    FAIL() << "scod_policy_cem ran on the ensemble's std";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("'ensemble'"), std::string::npos) << e.what();
+  }
+  models.uncertainty_ = "scod";
+  EXPECT_NO_THROW(check_method_uncertainty("scod_policy_cem", preset, models, problem));
+  EXPECT_THROW(check_method_uncertainty("lcb_policy_cem", preset, models, problem), InvalidArgumentError);
+
+  EXPECT_THROW(make_planner("scod_ensemble_policy_cem", preset, models), InvalidArgumentError);
+  const std::string file = ::testing::TempDir() + "old_name_preset.yaml";
+  std::ofstream(file) << "scod_ensemble_policy_cem: {samples: 100}\n";
+  EXPECT_THROW(load_planner_preset(file), ConfigError);
+}
+
 }  // namespace
 }  // namespace stap::planning

@@ -86,14 +86,17 @@ TEST(SamplingPlanners, LowerConfidenceBoundStopsShortOfTheUncertainOptimum) {
   EXPECT_LE(lcb.actions(0, 0), 0.56);
 }
 
-TEST(SamplingPlanners, ScodCemNeverReturnsAFilteredSample) {
+TEST(SamplingPlanners, UncertaintyFilterCemNeverReturnsAFilteredSample) {
   ToyModels models;
   PlannerPreset preset;
-  preset.scod_policy_cem.objective.uncertainty_filter_per_step = 400;  // 40 % of every population
-  const PlanResult r = make_planner("scod_policy_cem", preset, models)->plan(toy_problem(), {}, 5);
-  ASSERT_TRUE(r.has_plan());
-  EXPECT_LT(r.actions(0, 0), kToyOptimum);  // the most uncertain samples (largest x) never win
-  EXPECT_GT(r.predicted_success, 0.1);
+  preset.ensemble_policy_cem.objective.uncertainty_filter_per_step = 400;  // 40 % of every population
+  preset.scod_policy_cem.objective.uncertainty_filter_per_step = 400;
+  for (const char* method : {"ensemble_policy_cem", "scod_policy_cem"}) {
+    const PlanResult r = make_planner(method, preset, models)->plan(toy_problem(), {}, 5);
+    ASSERT_TRUE(r.has_plan()) << method;
+    EXPECT_LT(r.actions(0, 0), kToyOptimum) << method;  // the most uncertain samples (largest x) never win
+    EXPECT_GT(r.predicted_success, 0.1) << method;
+  }
 }
 
 TEST(SamplingPlanners, SampleBudgetAndTimeLimitStopEarlyWithTheBestPlanSoFar) {

@@ -22,6 +22,8 @@ class ToyModels : public SkillModels {
 
   const nn::SkillSignature& signature(const std::string& skill) const override { return signatures_.signature(skill); }
   bool has_uncertainty(const PlanningProblem&) const override { return true; }
+  std::string uncertainty_model(const PlanningProblem&) const override { return uncertainty_; }
+  std::string uncertainty_ = "ensemble";  ///< what the toy's q_std claims to be
   Eigen::Index max_batch() const override { return max_batch_; }
   const NormalizationTable& normalization() const override { return table_; }
 

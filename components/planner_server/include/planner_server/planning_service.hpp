@@ -27,7 +27,8 @@ namespace planner_server {
 struct PlannerServerConfig {
   std::string skills = "in_process";         ///< where the learned skills run: in_process | skill_server
   std::string library_directory = "models";  ///< in_process: the skill library (relative: working directory)
-  std::string uncertainty = "none";          ///< in_process: none | ensemble
+  std::string uncertainty = "none";          ///< in_process: none | ensemble | critic_heads | scod
+  std::string scod_cache;                    ///< in_process, scod: factor cache ("" = the default)
   std::string skill_service = "skills";      ///< skill_server: its component name
   double skill_call_timeout_s = 30.0;        ///< skill_server: info wait and per rollout call
   int num_threads = 2;                       ///< in_process: rollout threads
@@ -45,7 +46,10 @@ struct PlannerServerConfig {
     using stap::config::Range;
     a.field("skills", skills, "where the learned skills run", Choices{"in_process", "skill_server"});
     a.field("library_directory", library_directory, "in_process: skill library directory (models/)");
-    a.field("uncertainty", uncertainty, "in_process: uncertainty model of Q", Choices{"none", "ensemble"});
+    a.field("uncertainty", uncertainty, "in_process: uncertainty model of Q",
+            Choices{"none", "ensemble", "critic_heads", "scod"});
+    a.field("scod_cache", scod_cache, "in_process: SCOD factor cache directory; empty: $STAP_SCOD_CACHE, "
+            "~/.cache/stap/scod");
     a.field("skill_service", skill_service, "skill_server: the component name of the skill server");
     a.field("skill_call_timeout_s", skill_call_timeout_s, "skill_server: info wait and rollout call timeout",
             Range{0.1, 3600});

@@ -32,6 +32,8 @@ class SkillServerModels : public stap::planning::SkillModels {
   ///         when no library info arrives within the timeout.
   const stap::nn::SkillSignature& signature(const std::string& skill) const override;
   bool has_uncertainty(const stap::planning::PlanningProblem& problem) const override;
+  /// The skills' `uncertainty` of skills/info; "none" if one lacks it, the names joined when they differ.
+  std::string uncertainty_model(const stap::planning::PlanningProblem& problem) const override;
   Eigen::Index max_batch() const override;
   const stap::NormalizationTable& normalization() const override;
   /// One Rollout call. @throws stap::InvalidArgumentError for a batch outside 1..max_batch() or a request

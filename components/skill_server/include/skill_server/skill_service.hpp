@@ -27,7 +27,10 @@ namespace skill_server {
 /// The component's parameters.
 struct SkillServerConfig {
   std::string library_directory = "models";  ///< relative paths: from the working directory
-  std::string uncertainty = "none";          ///< "none" or "ensemble" (<skill>/ensemble.* files)
+  /// none | ensemble (<skill>/ensemble.*, or a dataset skill's Q-heads) | critic_heads | scod (SCOD on the
+  /// Q-heads, factors from <skill>/scod_calibration.safetensors, cached in scod_cache)
+  std::string uncertainty = "none";
+  std::string scod_cache;                    ///< SCOD factor cache; "" = $STAP_SCOD_CACHE, $XDG_CACHE_HOME/stap/scod
   int max_batch = 100000;
   int max_top_k = 100;
   int max_steps = 16;
@@ -39,7 +42,9 @@ struct SkillServerConfig {
     using stap::config::Choices;
     using stap::config::Range;
     a.field("library_directory", library_directory, "skill library directory (models/)");
-    a.field("uncertainty", uncertainty, "uncertainty model of Q", Choices{"none", "ensemble"});
+    a.field("uncertainty", uncertainty, "uncertainty model of Q",
+            Choices{"none", "ensemble", "critic_heads", "scod"});
+    a.field("scod_cache", scod_cache, "SCOD factor cache directory; empty: $STAP_SCOD_CACHE, ~/.cache/stap/scod");
     a.field("max_batch", max_batch, "most action plans per Rollout call", Range{1, 10000000});
     a.field("max_top_k", max_top_k, "most best samples whose states a Rollout returns", Range{0, 100000});
     a.field("max_steps", max_steps, "longest skeleton", Range{1, 64});

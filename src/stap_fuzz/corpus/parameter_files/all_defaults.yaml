@@ -92,6 +92,7 @@ skill_server:
   parameters:
     library_directory: models
     uncertainty: none
+    scod_cache: ""
     max_batch: 100000
     max_top_k: 100
     max_steps: 16
@@ -102,6 +103,7 @@ planner_server:
     skills: in_process
     library_directory: models
     uncertainty: none
+    scod_cache: ""
     skill_service: skills
     skill_call_timeout_s: 30
     num_threads: 2

@@ -8,7 +8,10 @@ random_cem: {init: random, samples: 10000, iterations: 10, elites: 10, keep_elit
              scale_samples_by_horizon: true}
 policy_cem: {init: policy, samples: 10000, iterations: 10, elites: 10, keep_elites: true, initial_sigma: 0.3,
              sigma_floor: 1.0e-4, momentum: 0.0, population_decay: 1.0, scale_samples_by_horizon: true}
-# scod_policy_cem.yaml filters 100 per step (the reference multiplies that by 4T as well).
+# scod_policy_cem.yaml filters 100 per step (the reference multiplies that by 4T as well); the ensemble
+# filter the same with the ensemble's std.
+ensemble_policy_cem: {init: policy, samples: 10000, iterations: 10, elites: 10, initial_sigma: 0.3,
+                      scale_samples_by_horizon: true, objective: {uncertainty_filter_per_step: 1600}}
 scod_policy_cem: {init: policy, samples: 10000, iterations: 10, elites: 10, initial_sigma: 0.3,
                   scale_samples_by_horizon: true, objective: {uncertainty_filter_per_step: 1600}}
 lcb_policy_cem: {init: policy, samples: 10000, iterations: 10, elites: 10, initial_sigma: 0.3,

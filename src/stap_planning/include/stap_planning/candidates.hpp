@@ -21,7 +21,8 @@ struct CandidateScore {
 
 /// Whether `method` plans every candidate (false for greedy: the first skeleton is taken as it is).
 bool plans_every_candidate(const std::string& method);
-/// Whether `method` breaks ties of predicted success by lower uncertainty (scod_policy_cem).
+/// Whether `method` breaks ties of predicted success by lower uncertainty (the filter methods
+/// scod_policy_cem and ensemble_policy_cem).
 bool breaks_ties_by_uncertainty(const std::string& method);
 
 /// The winner's index: the highest predicted success among the candidates with a plan; equal successes go

@@ -3,8 +3,9 @@
 /// @file
 /// Named planner settings (config/planners/<preset>.yaml) and the factory that turns a method name into a
 /// planner. Methods: random_shooting, policy_shooting, random_cem, policy_cem (STAP), greedy, oracle,
-/// scod_policy_cem (policy CEM that drops the most uncertain samples per step) and lcb_policy_cem (policy CEM
-/// on Q mean − α·std).
+/// ensemble_policy_cem and scod_policy_cem (policy CEM that drops the most uncertain samples per step, by the
+/// std of the critic ensemble / Q-heads, or by SCOD's as in the reference) and lcb_policy_cem (policy CEM on
+/// Q mean − α·std, with the ensemble's std).
 ///
 /// Preset files are found like task files (first match): an explicit directory; $STAP_PLANNERS_DIR;
 /// share/stap_planning/planners/ beside the lib/ directory of this library; the source tree's config/planners/.
@@ -25,6 +26,7 @@ struct PlannerPreset {
   ShootingConfig policy_shooting;
   CemConfig random_cem;
   CemConfig policy_cem;
+  CemConfig ensemble_policy_cem;
   CemConfig scod_policy_cem;
   CemConfig lcb_policy_cem;
   CemConfig oracle;
@@ -39,7 +41,9 @@ struct PlannerPreset {
     a.field("policy_shooting", policy_shooting, "policy shooting");
     a.field("random_cem", random_cem, "random CEM");
     a.field("policy_cem", policy_cem, "policy CEM (STAP)");
-    a.field("scod_policy_cem", scod_policy_cem, "policy CEM without the most uncertain samples");
+    a.field("ensemble_policy_cem", ensemble_policy_cem,
+            "policy CEM without the samples of the largest ensemble (or Q-heads) std");
+    a.field("scod_policy_cem", scod_policy_cem, "policy CEM without the samples of the largest SCOD std");
     a.field("lcb_policy_cem", lcb_policy_cem, "policy CEM on the lower confidence bound");
     a.field("oracle", oracle, "CEM scored in the simulator");
   }
@@ -49,8 +53,19 @@ struct PlannerPreset {
 const std::vector<std::string>& planner_methods();
 /// Whether `method` plans against the simulator (and so is executed open loop, as in the reference).
 bool method_uses_simulator(const std::string& method);
-/// Whether `method` needs an uncertainty model.
+/// The uncertainty model `method` plans with, by nn::library_uncertainty_names(): "scod" for scod_policy_cem,
+/// "ensemble" for ensemble_policy_cem and lcb_policy_cem, "none" for the others and for an entry of `preset`
+/// that does not use the std.
+std::string method_uncertainty(const std::string& method, const PlannerPreset& preset);
+/// Whether `method` needs an uncertainty model (method_uncertainty is not "none").
 bool method_needs_uncertainty(const std::string& method, const PlannerPreset& preset);
+/// Whether models whose q_std comes from `available` serve a method that needs `required`: the same name, or
+/// the Q-heads' spread for the ensemble (what a dataset skill without an ensemble file gives).
+bool uncertainty_serves(const std::string& required, const std::string& available);
+/// @throws stap::InvalidArgumentError when `models` cannot give `method` its uncertainty for `problem`,
+///         naming what it needs and what the models have.
+void check_method_uncertainty(const std::string& method, const PlannerPreset& preset, const SkillModels& models,
+                              const PlanningProblem& problem);
 
 /// The preset directory by the rule of the file comment. @throws stap::NotFoundError if none exists.
 std::filesystem::path resolve_planners_dir(const std::filesystem::path& explicit_dir = {});

@@ -62,6 +62,10 @@ class SkillModels : public SkillSignatures {
  public:
   /// Whether rollout() can fill q_std for every skill of `problem`.
   virtual bool has_uncertainty(const PlanningProblem& problem) const = 0;
+  /// The uncertainty model behind q_std for `problem`'s skills, by nn::library_uncertainty_names() ("none"
+  /// when one of them has none): what method_uncertainty() is checked against, so that a method is never
+  /// served another model's std under its name.
+  virtual std::string uncertainty_model(const PlanningProblem& problem) const = 0;
   /// The largest batch one rollout() call accepts.
   virtual Eigen::Index max_batch() const = 0;
   /// The normalisation the models expect (for predicted states).
@@ -102,6 +106,7 @@ class LibrarySkillModels : public SkillModels {
 
   const nn::SkillSignature& signature(const std::string& skill) const override;
   bool has_uncertainty(const PlanningProblem& problem) const override;
+  std::string uncertainty_model(const PlanningProblem& problem) const override;
   Eigen::Index max_batch() const override { return options_.max_batch; }
   const NormalizationTable& normalization() const override;
   void rollout(const PlanningProblem& problem, Eigen::Index batch, const float* actions, const RolloutQuery& query,
