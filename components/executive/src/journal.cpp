@@ -233,7 +233,12 @@ Journal::Journal(fs::path directory, std::size_t keep, Validator validator, Repo
     ::close(lock_fd_);
     throw stap::FailedPreconditionError("the directory is in use by another executive (its .lock is held)");
   }
-  recover();
+  try {
+    recover();
+  } catch (...) {
+    ::close(lock_fd_);  // no destructor runs for a constructor that throws
+    throw;
+  }
 }
 
 Journal::~Journal() {
