@@ -60,7 +60,16 @@ cp "$lib/models/pick/ensemble.safetensors" "$lib.weights"
   > "$lib.evaluate.txt" 2>&1 || { cat "$lib.evaluate.txt"; exit 1; }
 cmp -s "$lib.weights" "$lib/models/pick/ensemble.safetensors" || { echo "--evaluate-only changed the weights"; exit 1; }
 grep -q '"ood_episodes": 20' "$manifest" || { echo "--evaluate-only did not record its figure"; exit 1; }
-if "$stap_train" uncertainty pick --method scod --evaluate-only > /dev/null 2> "$lib.refused.err"; then
-  echo "--evaluate-only ran with --method scod"; exit 1
-fi
+# SCOD: the calibration subset is drawn into the library, the factors fitted into the cache (outside it), then
+# read back from the cache by the next run.
+scod=(uncertainty pick --method scod --models "$lib/models" --cache "$lib/scod_cache" --samples 400 --ood-episodes 20
+      --quiet)
+"$stap_train" "${scod[@]}" > "$lib.scod.txt" 2>&1 || { cat "$lib.scod.txt"; exit 1; }
+for line in "calibration subset of 400 rows written to $lib/models/pick/scod_calibration.safetensors" \
+            "2 heads' factors fitted into $lib/scod_cache/pick-" "scod pick: OOD AUROC .* over 20 scenes"; do
+  grep -q "$line" "$lib.scod.txt" || { echo "scod output lacks: $line"; cat "$lib.scod.txt"; exit 1; }
+done
+"$stap_train" "${scod[@]}" --no-ood > "$lib.scod2.txt" 2>&1 || { cat "$lib.scod2.txt"; exit 1; }
+grep -q "2 heads' factors read from $lib/scod_cache/pick-" "$lib.scod2.txt" || { cat "$lib.scod2.txt"; exit 1; }
+if grep -q "calibration subset" "$lib.scod2.txt"; then echo "the second scod run redrew the subset"; exit 1; fi
 echo "ok"
