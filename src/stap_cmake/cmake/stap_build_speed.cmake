@@ -21,8 +21,12 @@ if(STAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   if(STAP_CCACHE_PROGRAM)
     # Sources compiled with a precompiled header are cacheable only with this sloppiness (ccache manual,
     # "Precompiled headers"); the .gch is new after every clean build, hence the mtime/ctime entries.
+    # CCACHE_BASEDIR makes the paths inside the workspace relative (colcon builds every package in
+    # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries.
+    get_filename_component(_stap_workspace "${CMAKE_BINARY_DIR}/../.." ABSOLUTE)
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
-        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${STAP_CCACHE_PROGRAM})
+        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+        CCACHE_BASEDIR=${_stap_workspace} ${STAP_CCACHE_PROGRAM})
   endif()
 endif()
 
