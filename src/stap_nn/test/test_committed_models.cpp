@@ -12,6 +12,7 @@
 #include "stap_nn/file_io.hpp"
 #include "stap_nn/model_file.hpp"
 #include "stap_nn/safetensors.hpp"
+#include "stap_nn/scod_cache.hpp"
 
 #ifndef STAP_SOURCE_MODELS_DIR
 #error "the build passes the source tree's models/ directory"
@@ -97,6 +98,26 @@ TEST(CommittedModels, EverySafetensorsHeaderIsRewrittenByteForByte) {
     ASSERT_LE(header.size(), bytes.size());
     EXPECT_EQ(bytes.substr(0, header.size()), header) << "offsets, shapes and metadata written as they were read";
   }
+}
+
+// Every skill of both libraries (a directory with sac.json) ships the subset its SCOD factors are fitted from,
+// small (≤ 5 MB a skill), and models/ stays within its 50 MB.
+TEST(CommittedModels, EverySkillHasASmallScodCalibrationSubset) {
+  std::uintmax_t total = 0;
+  int skills = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(STAP_SOURCE_MODELS_DIR)) {
+    if (!entry.is_regular_file()) continue;
+    total += entry.file_size();
+    if (entry.path().filename() != "sac.json") continue;
+    ++skills;
+    const fs::path subset = entry.path().parent_path() / kScodCalibrationFile;
+    SCOPED_TRACE(subset.string());
+    ASSERT_TRUE(fs::is_regular_file(subset));
+    EXPECT_LE(fs::file_size(subset), 5u << 20);
+    EXPECT_GE(load_scod_calibration(subset.string(), kStateDimension + kActionDimension).rows(), 1000);
+  }
+  EXPECT_GE(skills, 7) << "the SAC library's four skills and the dataset library's three";
+  EXPECT_LE(total, 50u << 20) << "models/ is " << total << " bytes";
 }
 
 }  // namespace
