@@ -154,8 +154,13 @@ std::unique_ptr<nn::SkillLibrary> load_skill(const std::string& models, const st
 void evaluate_ood(const std::string& models, const std::string& skill, const OodOptions& o, bool quiet,
                   nn::LibraryUncertainty uncertainty = nn::LibraryUncertainty::kEnsemble,
                   const std::string& scod_cache = "") {
+  // Printed, not recorded: SCOD, and a dataset skill's Q-heads where it has no ensemble file (what the library
+  // gives for kEnsemble then).
+  const bool heads = uncertainty == nn::LibraryUncertainty::kEnsemble &&
+                     !fs::exists(fs::path(models) / skill / "ensemble.json");
   const bool scod = uncertainty == nn::LibraryUncertainty::kScod;
-  const std::string stem = (fs::path(models) / skill / (scod ? "sac" : "ensemble")).string();
+  const bool printed_only = scod || heads;
+  const std::string stem = (fs::path(models) / skill / (printed_only ? "sac" : "ensemble")).string();
   nn::ModelManifest manifest = nn::read_manifest(stem);
   const sim::SkillEnvironmentConfig held_out = training_environment(models, skill);
   sim::SkillEnvironmentConfig ood = held_out;
@@ -175,6 +180,7 @@ void evaluate_ood(const std::string& models, const std::string& skill, const Ood
 
   nn::Json details = nn::Json::object();
   details["score"] = scod ? "SCOD std of the minimum Q-head at the deterministic policy action (ScodCritic)"
+                     : heads ? "population std of the Q-heads' raw Q at the deterministic policy action (QEnsemble)"
                           : "population std of the members' raw Q at the deterministic policy action (QEnsemble)";
   details["in_distribution_task"] = "train_" + skill;
   details["ood_task"] = ood_task.name;
@@ -202,10 +208,10 @@ void evaluate_ood(const std::string& models, const std::string& skill, const Ood
   }
   details["variants"] = variants;
   details["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (scod) {
-    std::printf("scod %s: OOD AUROC %.3f (Q std median: held-out %.4f over %zu scenes, OOD %.4f over %zu scenes)%s\n",
-                skill.c_str(), auroc, median(in.std), in.std.size(), median(out.std), out.std.size(),
-                per_variant.c_str());
+  if (printed_only) {
+    std::printf("%s %s: OOD AUROC %.3f (Q std median: held-out %.4f over %zu scenes, OOD %.4f over %zu scenes)%s\n",
+                scod ? "scod" : "Q-heads", skill.c_str(), auroc, median(in.std), in.std.size(), median(out.std),
+                out.std.size(), per_variant.c_str());
     return;
   }
   manifest.metrics["ood_auroc"] = auroc;
