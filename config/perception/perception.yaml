@@ -45,3 +45,6 @@ fit:
   min_confidence: 0.3
 table_center: [0.3, 0.0, -0.025]
 table_size: [1.2, 0.9, 0.05]
+# The simulated cell: stap_sim's contacts allow 1 mm of interpenetration (surface_layer), and resting objects
+# sit that deep in the table or the rack. A real cell's rigid contacts: 0.
+support_depth: 0.001

@@ -20,6 +20,7 @@ stap_add_library(stap_perception
   SOURCES src/camera_model.cpp src/camera_yaml.cpp src/perception_config.cpp src/tag_detector.cpp
           src/tag_layout.cpp src/tag_pose.cpp src/object_tags.cpp src/color_segmentation.cpp src/box_fit.cpp
           src/perception.cpp src/perception_boxes.cpp src/overlay.cpp src/color_calibration.cpp
+          src/camera_refinement.cpp
   PUBLIC_DEPS stap_core::stap_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS apriltag::apriltag opencv_imgproc opencv_calib3d yaml-cpp)
 

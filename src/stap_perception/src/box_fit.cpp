@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "levenberg_marquardt.hpp"
+
 namespace stap::perception {
 
 namespace {
@@ -102,49 +104,17 @@ struct Problem {
   }
 };
 
-// Iteratively reweighted Gauss-Newton with Levenberg damping and a numeric Jacobian (three parameters).
-Eigen::Vector3d minimise(const Problem& problem, Eigen::Vector3d p, double& cost_out) {
-  Eigen::VectorXd r, r2;
-  problem.residuals(p, r);
-  double cost = problem.cost(r);
-  double lambda = 1e-3;
-  const double steps[3] = {1e-4, 1e-4, 1e-3};
-  for (int iteration = 0; iteration < 25; ++iteration) {
-    Eigen::MatrixXd j(r.size(), 3);
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d q = p;
-      q[k] += steps[k];
-      problem.residuals(q, r2);
-      j.col(k) = (r2 - r) / steps[k];
-    }
-    Eigen::VectorXd w(r.size());
-    for (int i = 0; i < r.size(); ++i) w[i] = 1.0 / (1.0 + (r[i] / problem.scale) * (r[i] / problem.scale));
-    const Eigen::Matrix3d h = j.transpose() * w.asDiagonal() * j;
-    const Eigen::Vector3d g = j.transpose() * (w.array() * r.array()).matrix();
-    bool improved = false;
-    for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
-      Eigen::Matrix3d damped = h;
-      damped.diagonal() += lambda * (h.diagonal().array() + 1e-9).matrix();
-      const Eigen::Vector3d delta = -damped.ldlt().solve(g);
-      const Eigen::Vector3d q = p + delta;
-      problem.residuals(q, r2);
-      const double c2 = problem.cost(r2);
-      if (c2 < cost) {
-        improved = true;
-        const bool converged = cost - c2 < 1e-7 && delta.head<2>().norm() < 1e-6;
-        p = q;
-        r = r2;
-        cost = c2;
-        lambda = std::max(1e-6, lambda * 0.3);
-        if (converged) iteration = 1000;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  cost_out = cost;
-  return p;
+// Robust (Cauchy) weights over x, y and yaw.
+Eigen::Vector3d minimise(const Problem& problem, const Eigen::Vector3d& start, double& cost_out) {
+  const auto residuals = [&](const Eigen::VectorXd& p, Eigen::VectorXd& r) { problem.residuals(p, r); };
+  const auto cost = [&](const Eigen::VectorXd& r) { return problem.cost(r); };
+  const auto weight = [&](double r) { return 1.0 / (1.0 + (r / problem.scale) * (r / problem.scale)); };
+  const auto converged = [](double before, double after, const Eigen::VectorXd& step) {
+    return before - after < 1e-7 && step.head<2>().norm() < 1e-6;
+  };
+  Eigen::VectorXd r;
+  return detail::levenberg_marquardt(residuals, cost, weight, converged, start, Eigen::Vector3d(1e-4, 1e-4, 1e-3),
+                                     {}, cost_out, r);
 }
 
 }  // namespace
@@ -167,6 +137,10 @@ double symmetric_yaw(double yaw, const Eigen::Vector3d& size) {
   if (y > period / 2) y -= period;
   if (y <= -period / 2) y += period;
   return y;
+}
+
+double equivalent_yaw_nearest(double yaw, double reference, const Eigen::Vector3d& size) {
+  return std::remainder(reference + symmetric_yaw(yaw - reference, size), 2 * M_PI);
 }
 
 BoxFit fit_box(const PinholeCamera& camera, const Eigen::Isometry3d& world_from_camera, const ColorBlob& blob,

@@ -82,9 +82,10 @@ std::vector<TaggedObjectPose> estimate_object_poses(const PinholeCamera& camera,
     // Resting on the table is the rule: intersect every corner's ray with its tag's plane and fit x, y, yaw,
     // which is far more precise than one small tag's full pose (whose tilt is poorly observed and can flip).
     // Only when the corners do not fit a resting object does the largest tag's 6-DoF pose stand instead.
+    const double resting_z = object.resting_z - config.support_depth;  // sunk into the table as it rests
     std::vector<Eigen::Vector2d> world_xy, model_xy;
     for (const Correspondence& c : points) {
-      const auto hit = intersect_horizontal_plane(camera, world_from_camera, c.pixel, object.resting_z + c.model.z());
+      const auto hit = intersect_horizontal_plane(camera, world_from_camera, c.pixel, resting_z + c.model.z());
       if (!hit) continue;
       world_xy.push_back(hit->head<2>());
       model_xy.push_back(c.model.head<2>());
@@ -92,7 +93,7 @@ std::vector<TaggedObjectPose> estimate_object_poses(const PinholeCamera& camera,
     bool resting = false;
     double planar_rms = 1e300;
     if (world_xy.size() == points.size()) {
-      pose.world_from_object = planar_fit(world_xy, model_xy, object.resting_z);
+      pose.world_from_object = planar_fit(world_xy, model_xy, resting_z);
       planar_rms = rms(camera, camera_from_world * pose.world_from_object, points);
       resting = planar_rms <= config.planar_max_residual;
     }

@@ -127,8 +127,20 @@ PerceptionResult Perception::perceive(const cv::Mat& bgr) const {
   table.evidence.residual_px = camera_pose->rms_px;
   result.objects.push_back(table);
 
-  const std::vector<TaggedObjectPose> tagged =
+  std::vector<TaggedObjectPose> tagged =
       estimate_object_poses(camera_, result.world_from_camera, result.tags, known_, config_);
+  std::vector<bool> joint;
+  for (const TaggedObjectPose& t : tagged) joint.push_back(t.resting && t.rms_px <= config_.planar_max_residual);
+  result.world_from_camera =
+      refine_camera_with_resting_objects(camera_, result.world_from_camera, result.tags, known_, tagged, config_);
+  // The objects outside the joint fit (lifted, tilted) once more from the refined camera.
+  const std::vector<TaggedObjectPose> again =
+      estimate_object_poses(camera_, result.world_from_camera, result.tags, known_, config_);
+  for (std::size_t i = 0; i < tagged.size(); ++i) {
+    for (const TaggedObjectPose& a : again) {
+      if (!joint[i] && a.object == tagged[i].object) tagged[i] = a;
+    }
+  }
   for (const TaggedObjectConfig& c : config_.objects) {
     for (const TaggedObjectPose& p : tagged) {
       if (p.object == c.name) result.objects.push_back(tagged_object(c, p, result.tags));

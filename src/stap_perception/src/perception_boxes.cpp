@@ -35,17 +35,20 @@ PixelEvidence evidence_of(const ColorBlob& blob, const BoxFit& fit) {
 }  // namespace
 
 void Perception::add_boxes(const cv::Mat& bgr, PerceptionResult& result) const {
-  std::vector<Support> supports{{"table", 0.0, false, {}, {}}};
+  // A box sits support_depth into its support (the table's top is z = 0, a rack's top its frame), and a rack as
+  // much into the table.
+  const double depth = config_.support_depth;
+  std::vector<Support> supports{{"table", -depth, false, {}, {}}};
   for (const PerceivedObject& o : result.objects) {
     if (o.object.kind == ObjectKind::kRack && o.support == "table") {
-      supports.push_back({o.object.name, o.object.state.pose.position.z(), true, o.object.state.pose.isometry(),
-                          o.object.state.box_size});
+      supports.push_back({o.object.name, o.object.state.pose.position.z() - depth, true,
+                          o.object.state.pose.isometry(), o.object.state.box_size});
     }
   }
   // A rack whose tags the boxes on it hide still holds them up: its top height stays a hypothesis, without the
   // footprint check (the silhouette's size tells the heights apart, 13 % at this camera's distance).
   for (const TaggedObjectConfig& c : config_.objects) {
-    if (c.kind == "rack" && !result.find(c.name)) supports.push_back({c.name, c.resting_z, false, {}, {}});
+    if (c.kind == "rack" && !result.find(c.name)) supports.push_back({c.name, c.resting_z - 2 * depth, false, {}, {}});
   }
   const BoxFitConfig& fc = config_.fit;
   for (const ColorBlob& blob : segment_boxes(bgr, config_)) {

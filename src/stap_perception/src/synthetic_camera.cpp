@@ -31,8 +31,54 @@ struct Part {
 struct Group {
   int layer = 2;
   double depth = 0.0;
+  double bottom = 1e300, top = -1e300;  // the z range of its shapes (tag plates aside)
   std::vector<Part> parts;
 };
+
+// Lowest and highest z of a shape in its world pose (offset).
+std::pair<double, double> z_range(const motion::LinkGeometry& g) {
+  const Eigen::Matrix3d& r = g.offset.linear();
+  double half = g.radius;
+  if (g.shape == motion::LinkGeometry::kBox) {
+    half = 0.5 * (std::abs(r(2, 0)) * g.box_size.x() + std::abs(r(2, 1)) * g.box_size.y() + std::abs(r(2, 2)) * g.box_size.z());
+  } else if (g.shape == motion::LinkGeometry::kCapsule) {
+    half += 0.5 * g.length * std::abs(r(2, 2));
+  }
+  const double z = g.offset.translation().z();
+  return {z - half, z + half};
+}
+
+// Slack of "wholly below": resting objects sink into their supports (the simulator's contacts allow 1 mm).
+constexpr double kBelowSlack = 0.005;
+
+// Painter's order within a layer: far to near, except that a group wholly below another one's bottom (a rack under
+// the box on it) is drawn first. Seen from above that plane it cannot hide anything above it, while the distance
+// of the frames alone puts a box at the rack's far edge behind the rack's top. Greedy: the farthest group whose
+// groups below are all drawn.
+void order_supports_first(std::vector<Group>& groups, const Eigen::Vector3d& eye) {
+  std::vector<Group> out;
+  std::vector<bool> done(groups.size(), false);
+  auto below = [&](const Group& b, const Group& a) {
+    return b.layer == a.layer && b.top <= a.bottom + kBelowSlack && eye.z() > b.top && b.top < a.top;
+  };
+  for (std::size_t n = 0; n < groups.size(); ++n) {
+    std::size_t pick = groups.size();
+    for (std::size_t i = 0; i < groups.size() && pick == groups.size(); ++i) {
+      if (done[i]) continue;
+      bool ready = true;
+      for (std::size_t j = 0; j < groups.size() && ready; ++j) ready = done[j] || j == i || !below(groups[j], groups[i]);
+      if (ready) pick = i;
+    }
+    if (pick == groups.size()) {  // no order satisfies every constraint (not for resting objects): far to near
+      for (std::size_t i = 0; i < groups.size() && pick == groups.size(); ++i) {
+        if (!done[i]) pick = i;
+      }
+    }
+    done[pick] = true;
+    out.push_back(std::move(groups[pick]));
+  }
+  groups = std::move(out);
+}
 
 struct Plate {
   KnownTag tag;
@@ -274,9 +320,18 @@ struct SyntheticCamera::Impl {
       g.parts.push_back({part, gripper ? look.gripper_rgb : look.arm_rgb, kArmLabel, -1});
       out.push_back(std::move(g));
     }
+    for (Group& g : out) {
+      for (const Part& p : g.parts) {
+        if (p.plate >= 0) continue;
+        const auto [bottom, top] = z_range(p.geometry);
+        g.bottom = std::min(g.bottom, bottom);
+        g.top = std::max(g.top, top);
+      }
+    }
     std::stable_sort(out.begin(), out.end(), [](const Group& a, const Group& b) {
       return a.layer != b.layer ? a.layer < b.layer : a.depth > b.depth;
     });
+    order_supports_first(out, eye);
     return out;
   }
 

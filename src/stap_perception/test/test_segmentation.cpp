@@ -56,6 +56,25 @@ TEST(Segmentation, ABoxOnTheRack) {
   expect_boxes_match(s, r, 0.004);
 }
 
+// The cyan box stands at the rack's far edge, farther from the camera than the rack's frame: painted by the
+// frames' distance alone, the rack's top hid three quarters of it and perception rejected it as mostly hidden.
+TEST(Segmentation, ABoxAtTheRacksFarEdgeIsSeenOnTopOfTheRack) {
+  const WorldSnapshot s = testing::task_scene("constrained_packing_1", 21);
+  const SyntheticView view = SyntheticCamera(cell_camera(), cell_config()).render(s, NoiseModel::none(), 0);
+  const SceneObject* cyan = s.find_object("cyan_box");
+  ASSERT_NE(cyan, nullptr);
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    if (s.objects[i].name == "cyan_box") {
+      EXPECT_GT(view.objects[i].visible_fraction(), 0.95) << "nothing covers it";
+    }
+  }
+  const PerceptionResult r = Perception(cell_camera(), cell_config()).perceive(view.image);
+  const PerceivedObject* box = r.find("cyan_box");
+  ASSERT_NE(box, nullptr) << "the cyan box on the rack";
+  EXPECT_EQ(box->support, "rack");
+  EXPECT_LT((box->object.state.pose.position - cyan->state.pose.position).norm(), 0.004);
+}
+
 TEST(Segmentation, TippedBoxIsRejectedWithTheReason) {
   WorldSnapshot s = testing::task_scene("hook_reach_1", 0);
   for (SceneObject& o : s.objects) {
@@ -93,6 +112,16 @@ TEST(Segmentation, CalibrationFromALabelledImage) {
     EXPECT_LT(q.others, 0.002) << t.name;
   }
   EXPECT_THROW(calibrate_color(view.image, view.labels, 199, "nothing"), InvalidArgumentError);
+}
+
+TEST(Segmentation, EquivalentYawsFollowTheFootprintsSymmetry) {
+  const Eigen::Vector3d square(0.05, 0.05, 0.118), oblong(0.05, 0.08, 0.1);
+  EXPECT_NEAR(equivalent_yaw_nearest(0.1, 1.6, square), 0.1 + M_PI / 2, 1e-12) << "a quarter turn";
+  EXPECT_NEAR(equivalent_yaw_nearest(0.1, 1.6, oblong), 0.1, 1e-12) << "an oblong box has no quarter-turn twin";
+  EXPECT_NEAR(equivalent_yaw_nearest(0.1, 2.9, oblong), 0.1 - M_PI, 1e-12) << "a half turn, wrapped into (-pi, pi]";
+  EXPECT_NEAR(equivalent_yaw_nearest(-0.1, 2.9, oblong), M_PI - 0.1, 1e-12) << "a half turn";
+  EXPECT_NEAR(equivalent_yaw_nearest(0.7, -2.5, square), 0.7 - M_PI, 1e-12);
+  EXPECT_NEAR(equivalent_yaw_nearest(-0.3, -0.25, square), -0.3, 1e-12) << "already the nearest";
 }
 
 }  // namespace

@@ -93,6 +93,26 @@ TEST_F(TagPose, HookAndRackFromTheirTags) {
   EXPECT_DOUBLE_EQ(hook->object.state.handle_length, 0.38);
 }
 
+// Hook Reach 1 seed 10: the arm, the rack and the blue box hide three of the four table tags. The camera's pose
+// from the one left is tilted enough to put the hook 5.6 mm and the rack 3.0 mm off; refined together with the
+// resting hook's and rack's tags, whose heights are known, both come within 3 and 1.5 mm.
+TEST(TagPoseRefinement, RestingObjectsFixTheCameraWhenOneTableTagIsInView) {
+  const WorldSnapshot s = testing::task_scene("hook_reach_1", 10);
+  const SyntheticView view = SyntheticCamera(cell_camera(), cell_config()).render(s, NoiseModel::none(), 0);
+  const PerceptionResult r = Perception(cell_camera(), cell_config()).perceive(view.image);
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  ASSERT_EQ(r.table_tags.size(), 1u) << "the case under test: one table tag in view";
+  for (const auto& [name, tolerance] : {std::pair{"hook", 0.0035}, std::pair{"rack", 0.002}}) {
+    const PerceivedObject* seen = r.find(name);
+    ASSERT_NE(seen, nullptr) << name;
+    const SceneObject* truth = s.find_object(name);
+    EXPECT_LT((seen->object.state.pose.position - truth->state.pose.position).norm(), tolerance) << name;
+    // The simulator's objects rest 1 mm into the table (its contacts' surface layer): support_depth.
+    EXPECT_LT(std::abs(seen->object.state.pose.position.z() - truth->state.pose.position.z()), 0.0003) << name;
+    EXPECT_EQ(seen->support, "table") << name;
+  }
+}
+
 TEST_F(TagPose, LiftedTagGivesAFreePose) {
   // The hook raised 10 cm and tilted: its corners no longer fit a resting hook, so the 6-DoF pose stands.
   WorldSnapshot lifted = snapshot_;

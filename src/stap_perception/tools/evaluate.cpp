@@ -72,7 +72,8 @@ int evaluate(const EvaluateOptions& o) {
   std::ofstream csv;
   if (!o.csv.empty()) {
     csv.open(o.csv);
-    csv << "scene,task,seed,object,visible,detected,position_error_mm,yaw_error_deg,confidence\n";
+    csv << "scene,task,seed,object,visible,detected,position_error_mm,yaw_error_deg,confidence,error_x_mm,error_y_mm,"
+           "error_z_mm\n";
   }
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
 
@@ -126,8 +127,10 @@ int evaluate(const EvaluateOptions& o) {
       const ObjectTruth& vis = view.objects[j];
       const PerceivedObject* seen = r.find(truth.name);
       double pos_mm = NAN, yaw_deg = NAN;
+      Eigen::Vector3d error_mm = Eigen::Vector3d::Constant(NAN);
       if (seen) {
-        pos_mm = 1e3 * (seen->object.state.pose.position - truth.state.pose.position).norm();
+        error_mm = 1e3 * (seen->object.state.pose.position - truth.state.pose.position);
+        pos_mm = error_mm.norm();
         if (truth.kind == ObjectKind::kBox) {
           const double d = yaw_of(seen->object.state.pose.orientation) - yaw_of(truth.state.pose.orientation);
           yaw_deg = 180 / M_PI * std::abs(symmetric_yaw(d, truth.state.box_size));
@@ -164,7 +167,8 @@ int evaluate(const EvaluateOptions& o) {
       }
       if (csv) {
         csv << i << "," << tasks[k] << "," << seed << "," << truth.name << "," << vis.visible_fraction() << ","
-            << (seen ? 1 : 0) << "," << pos_mm << "," << yaw_deg << "," << (seen ? seen->confidence : 0.0) << "\n";
+            << (seen ? 1 : 0) << "," << pos_mm << "," << yaw_deg << "," << (seen ? seen->confidence : 0.0) << ","
+            << error_mm.x() << "," << error_mm.y() << "," << error_mm.z() << "\n";
       }
     }
     if (notable && !o.out.empty()) {

@@ -49,4 +49,11 @@ std::vector<Eigen::Vector2d> box_silhouette(const PinholeCamera& camera, const E
 /// (equal x and y extents within 1 mm), else (−90°, 90°].
 double symmetric_yaw(double yaw, const Eigen::Vector3d& size);
 
+/// Of the yaws that look the same as `yaw` for an upright box of `size` (yaw + k·90° for a square footprint,
+/// yaw + k·180° otherwise), the one nearest to `reference`, wrapped into (−π, π]. The camera fixes a box's yaw
+/// only modulo that symmetry, but whoever executes a primitive in the box's frame has its own representative
+/// (the robot's, the simulator's); a perceived yaw given in another one turns every grasp offset by a quarter
+/// turn.
+double equivalent_yaw_nearest(double yaw, double reference, const Eigen::Vector3d& size);
+
 }  // namespace stap::perception

@@ -165,6 +165,10 @@ struct PerceptionConfig {
   /// The table's own state entry: its frame's centre in the world (the table tags define the world frame).
   std::array<double, 3> table_center{0.3, 0.0, -0.025};
   std::array<double, 3> table_size{1.2, 0.9, 0.05};
+  /// How far a resting object sits into what holds it up [m]: its tags and its silhouette are fitted that much
+  /// below the nominal heights (resting_z, the table's top, the rack's top). 0 for rigid contacts; the simulated
+  /// cell's contacts allow stap_sim's surface_layer (1 mm) of interpenetration, and its objects rest there.
+  double support_depth = 0.0;
 
   template <class Archive>
   void serialize(Archive& a) {
@@ -179,6 +183,7 @@ struct PerceptionConfig {
             Range{0.01, 100.0});
     a.field("table_center", table_center, "table frame in the world [m]");
     a.field("table_size", table_size, "table extents [m]");
+    a.field("support_depth", support_depth, "how far a resting object sits into its support [m]", Range{0.0, 0.01});
   }
 };
 

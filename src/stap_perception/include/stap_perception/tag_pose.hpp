@@ -55,4 +55,15 @@ std::vector<TaggedObjectPose> estimate_object_poses(const PinholeCamera& camera,
                                                     const std::vector<TagDetection>& detections,
                                                     const std::vector<KnownTag>& known, const PerceptionConfig& config);
 
+/// The camera pose refined jointly with the objects of `objects` that rest on the table (planar fits within
+/// planar_max_residual): one least-squares fit of the table tags' corners and those objects' tag corners, over the
+/// camera's six degrees of freedom and each object's x, y and yaw at its resting height. Updates those objects'
+/// poses and residuals; returns `world_from_camera` unchanged when none rests.
+Eigen::Isometry3d refine_camera_with_resting_objects(const PinholeCamera& camera,
+                                                     const Eigen::Isometry3d& world_from_camera,
+                                                     const std::vector<TagDetection>& detections,
+                                                     const std::vector<KnownTag>& known,
+                                                     std::vector<TaggedObjectPose>& objects,
+                                                     const PerceptionConfig& config);
+
 }  // namespace stap::perception
