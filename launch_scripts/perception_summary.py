@@ -45,15 +45,12 @@ def main():
             continue
         p, t = seen[name]["position"], true["position"]
         error = math.dist([p["x"], p["y"], p["z"]], [t["x"], t["y"], t["z"]])
-        # A box looks the same turned by half a turn (a quarter for a square footprint): yaw error modulo that.
-        period = 2 * math.pi
-        if true["kind"] == "box":
-            square = abs(true["box_size"]["x"] - true["box_size"]["y"]) < 1e-6
-            period = math.pi / 2 if square else math.pi
+        # The yaw error as the planner meets it: the robot executes in its own frame of the object, so a box
+        # perceived a quarter turn off (which the camera cannot tell for a square footprint) is an error here.
         delta = seen[name]["axis_angle"]["z"] - true["axis_angle"]["z"]
-        yaw = abs((delta + period / 2) % period - period / 2)
+        yaw = abs((delta + math.pi) % (2 * math.pi) - math.pi)
         print(f"  {name:<11} ({p['x']:.4f}, {p['y']:.4f}, {p['z']:.4f})  error {1000 * error:5.1f} mm"
-              f"  yaw {math.degrees(yaw):4.1f} deg")
+              f"  yaw {math.degrees(yaw):5.1f} deg")
     outcome(perceived, "from perception")
     if len(sys.argv) == 4:
         outcome(load(sys.argv[3]), "from the true state")

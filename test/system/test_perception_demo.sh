@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs launch_scripts/perception_demo.sh: a task planned from what the camera sees (the synthetic camera renders
 # sim_server's world, perception_server reads it back) and executed in sim_server. Checks that every object of
-# the scene was perceived within 10 mm, that steps were executed with their outcomes, that the camera views and
-# overlays were written, and that every process shut down cleanly.
+# the scene was perceived within 10 mm (the box within 10° of the simulator's yaw), that steps were executed with
+# their outcomes, that the camera views and overlays were written, and that every process shut down cleanly.
 set -euo pipefail
 root="$1"
 out="$(mktemp)"
@@ -20,6 +20,10 @@ for object in table rack hook blue_box; do
   [ -n "$error" ] || fail "$object not seen: $line"
   awk -v e="$error" 'BEGIN { exit !(e < 10) }' || fail "$object perceived $error mm off"
 done
+# The box's yaw as the robot has it (perception picks the robot's representative of what the camera sees: a
+# square box a quarter turn off looks the same to the camera but not to a grasp).
+yaw="$(grep -E "^  blue_box " "$out" | sed -n 's/.*yaw *\([0-9.]*\) deg.*/\1/p')"
+awk -v y="$yaw" 'BEGIN { exit !(y != "" && y < 10) }' || fail "blue_box perceived ${yaw:-?} deg off its yaw"
 expect '^from perception: solve status SOLVE_STATUS_(SUCCEEDED|FAILED), status STATUS_OK'
 expect '^  1\. pick\(hook, table\)  predicted Q=[0-9.]+  actual: (success|FAILED [a-z_]+)'
 expect '^  task success: (yes|no)'

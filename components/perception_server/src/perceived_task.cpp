@@ -11,8 +11,10 @@
 #include "perception_server/perception_service.hpp"
 #include "sim_server/conversions.hpp"
 #include "stap_core/errors.hpp"
+#include "stap_core/geometry.hpp"
 #include "stap_dds/service_client.hpp"
 #include "stap_interfaces/msg/PerceptionPubSubTypes.h"
+#include "stap_perception/box_fit.hpp"
 #include "stap_perception/synthetic_camera.hpp"
 
 namespace perception_server {
@@ -102,9 +104,18 @@ stap::WorldSnapshot PerceivedTask::observe(const stap::WorldSnapshot& robot_stat
     if (known.name == robot_state.held_object) {
       out.objects.push_back(known);
     } else if (const stap::SceneObject* s = find(seen, known.name)) {
-      out.objects.push_back(*s);
-      impl_->last_seen[s->name] = *s;
-      impl_->moved.erase(s->name);
+      stap::SceneObject o = *s;
+      if (o.kind == stap::ObjectKind::kBox && known.kind == stap::ObjectKind::kBox) {
+        // The camera knows a box's yaw only modulo its footprint's symmetry; the robot executes primitives in
+        // its own frame of the box, so the perceived yaw takes the robot's representative. Without that a
+        // grasp planned at offset (x, y) in the perceived frame lands a quarter turn away on the robot.
+        const double yaw = sp::equivalent_yaw_nearest(stap::yaw_of(o.state.pose.orientation),
+                                                      stap::yaw_of(known.state.pose.orientation), o.state.box_size);
+        o.state.pose.orientation = stap::yaw_quaternion(yaw);
+      }
+      out.objects.push_back(o);
+      impl_->last_seen[o.name] = o;
+      impl_->moved.erase(o.name);
     } else if (impl_->last_seen.count(known.name) && !impl_->moved.count(known.name)) {
       out.objects.push_back(impl_->last_seen[known.name]);  // hidden now, and nothing has moved it since
     }

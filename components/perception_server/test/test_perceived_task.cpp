@@ -1,13 +1,16 @@
 // The world through the camera for the executive: a robot's snapshot rendered, perceived by a
 // perception_server over DDS, the objects as seen and the arm and held object from the robot, a hidden object
-// remembered until a step moves it; no server and perception's own errors named. Domain 135 belongs to this file.
+// remembered until a step moves it; no server and perception's own errors named; a square box's yaw in the
+// robot's representative. Domains 135 and 154 belong to this file.
 #include <gtest/gtest.h>
 
 #include "perception_server/perceived_task.hpp"
 #include "perception_server/perception_server.hpp"
 #include "scenes.hpp"
 #include "stap_core/errors.hpp"
+#include "stap_core/geometry.hpp"
 #include "stap_dds/testing.hpp"
+#include "stap_perception/box_fit.hpp"
 
 namespace perception_server {
 namespace {
@@ -90,6 +93,46 @@ TEST(PerceivedTask, ObservesThroughPerceptionServerWithTheRobotsOwnState) {
   }
   server->shut_down();
   fs::remove_all(options.view_directory);
+}
+
+// A square box turned by a quarter turn looks the same to the camera, but the robot executes a pick at offset
+// (x, y) in its own frame of the box: the perceived yaw must be the robot's representative, not the camera's
+// (−45°, 45°] one (planning Constrained Packing from perception failed on that).
+TEST(PerceivedTask, ABoxsYawIsTheRobotsRepresentativeOfWhatTheCameraSees) {
+  auto server = stap::dds::testing::make_component<PerceptionServer>("perception", 154);
+  server->bring_up();
+  auto participant = stap::dds::testing::client_participant(154);
+  StillRobot robot(testing::render_scene("constrained_packing_1", 3).snapshot);
+  // The same physical scene, the boxes' frames one, two and three quarter turns from the camera's (−45°, 45°].
+  int turns = 0;
+  for (stap::SceneObject& o : robot.state.objects) {
+    if (o.kind != stap::ObjectKind::kBox) continue;
+    ++turns;
+    const double yaw = stap::perception::symmetric_yaw(stap::yaw_of(o.state.pose.orientation), o.state.box_size);
+    o.state.pose.orientation = stap::yaw_quaternion(yaw + turns * M_PI / 2);
+  }
+  ASSERT_EQ(turns, 3);
+  PerceivedTaskOptions options;
+  options.seed = 2;
+  PerceivedTask task(participant, robot, options);
+  const stap::WorldSnapshot before = task.snapshot();
+  const stap::WorldSnapshot after = task.execute({"pick", {"yellow_box", "table"}}, stap::ActionVector::Zero()).state;
+  for (const stap::WorldSnapshot& seen : {before, after}) {
+    int boxes = 0;
+    for (const stap::SceneObject& o : seen.objects) {
+      if (o.kind != stap::ObjectKind::kBox) continue;
+      ++boxes;
+      const stap::SceneObject* truth = robot.state.find_object(o.name);
+      ASSERT_NE(truth, nullptr) << o.name;
+      const double error = std::remainder(stap::yaw_of(o.state.pose.orientation) -
+                                              stap::yaw_of(truth->state.pose.orientation), 2 * M_PI);
+      // The noisy camera's own yaw error stays within a few degrees; a wrong representative is 90° or more.
+      EXPECT_LT(std::abs(error), 0.1) << o.name << ": perceived yaw " << stap::yaw_of(o.state.pose.orientation)
+                                       << ", the robot's " << stap::yaw_of(truth->state.pose.orientation);
+    }
+    EXPECT_EQ(boxes, 3) << "every box seen";
+  }
+  server->shut_down();
 }
 
 }  // namespace
