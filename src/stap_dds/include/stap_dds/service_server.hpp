@@ -41,9 +41,10 @@ struct ServiceOptions {
 /// Requests execute one at a time on the server's own thread, in arrival order. The handler's reply gets
 /// the status it set (default OK); an exception becomes the status `status_from_current_exception` gives, and
 /// the server keeps serving. A resend of a request that is in flight is ignored (its reply will come); a resend
-/// of one already answered gets the cached reply. Replies leave through a ReplyGate on a sender thread of
-/// their own: a reply waits until the requester's reply reader can receive it, so a client sends each request
-/// once, whatever its DDS vendor.
+/// of one already answered gets the cached reply, unless the handler threw a ServiceError with
+/// ReplyCaching::kNotCached (Component's refusal while not active): then the resend is executed. Replies leave
+/// through a ReplyGate on a sender thread of their own: a reply waits until the requester's reply reader can
+/// receive it, so a client sends each request once, whatever its DDS vendor.
 template <class RequestPubSubType, class ReplyPubSubType>
 class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -167,8 +168,13 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
       }
       const Request* request = pending.request.get();
       Reply reply;
+      bool cache = true;
       try {
         reply = handler_(*request);
+      } catch (const ServiceError& e) {
+        reply = Reply();
+        reply.status(make_status(e.code(), e.what()));
+        cache = e.caching() == ReplyCaching::kCached;
       } catch (...) {
         reply = Reply();
         reply.status(status_from_current_exception());
@@ -179,7 +185,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         in_flight_.erase(key);
-        remember(key, reply);
+        if (cache) remember(key, reply);
         executing_ = false;
       }
       send(pending.requester, std::move(reply));

@@ -9,15 +9,25 @@ namespace stap::dds {
 
 using StatusCode = stap::msg::StatusCode;
 
+/// Whether a ServiceServer keeps an answer in its reply cache (ServiceOptions::cached_replies), where a resend
+/// of the same header finds it instead of being executed.
+enum class ReplyCaching {
+  kCached,     ///< the answer is about the request: a resend gets it again, nothing runs twice
+  kNotCached,  ///< the answer is about the server's moment (a component not active): a resend is executed anew
+};
+
 /// Thrown by a service handler to answer with a specific status; other exceptions are mapped by
 /// `status_from_exception`.
 class ServiceError : public std::runtime_error {
  public:
-  ServiceError(StatusCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ServiceError(StatusCode code, const std::string& message, ReplyCaching caching = ReplyCaching::kCached)
+      : std::runtime_error(message), code_(code), caching_(caching) {}
   StatusCode code() const { return code_; }
+  ReplyCaching caching() const { return caching_; }
 
  private:
   StatusCode code_;
+  ReplyCaching caching_;
 };
 
 stap::msg::ReplyStatus make_status(StatusCode code, const std::string& message = "");
