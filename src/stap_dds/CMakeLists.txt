@@ -31,7 +31,8 @@ stap_add_executable(stap_container SOURCES src/container_main.cpp LIBS stap_dds)
 
 include(CTest)
 stap_add_gtests(
-  SOURCES test/test_pub_sub.cpp test/test_service.cpp test/test_component.cpp test/test_discovery.cpp
+  SOURCES test/test_pub_sub.cpp test/test_service.cpp test/test_component.cpp test/test_component_starting.cpp
+          test/test_discovery.cpp
           test/test_parameters.cpp test/test_service_death.cpp test/test_server_watch.cpp
   LIBS stap_dds
   TIMEOUT 120)

@@ -81,7 +81,9 @@ TEST(MotionServer, ValidatesParametersAndRefusesWhileInactive) {
   ASSERT_TRUE(s->change_state(stap::msg::TRANSITION_CONFIGURE).success);
   Client client(participant(102), "motion/plan_transit");
   const auto reply = client.call(wall_request(), {30s, 1s});
-  EXPECT_EQ(reply.status().code(), msg::STATUS_FAILED_PRECONDITION) << reply.status().message();
+  // Configured, not yet active: still starting, so a retryable refusal.
+  EXPECT_EQ(reply.status().code(), msg::STATUS_UNAVAILABLE) << reply.status().message();
+  EXPECT_NE(reply.status().message().find("is starting"), std::string::npos) << reply.status().message();
   ASSERT_TRUE(s->change_state(stap::msg::TRANSITION_ACTIVATE).success);
   const auto served = client.call(wall_request(), {30s, 1s});
   ASSERT_EQ(served.status().code(), msg::STATUS_OK) << served.status().message();

@@ -165,6 +165,7 @@ Component::~Component() {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     state_ = msg::LIFECYCLE_FINALIZED;
+    starting_ = false;
   }
   publish_status();
 }
@@ -174,11 +175,39 @@ LifecycleState Component::state() const {
   return state_;
 }
 
+bool Component::starting() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return starting_;
+}
+
+void Component::end_starting() {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  starting_ = false;
+}
+
+void Component::refuse_unless_active() const {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (state_ == msg::LIFECYCLE_ACTIVE) return;
+  // Either answer describes this moment, not the request: a resend once active must run it (not cached).
+  if (starting_) {
+    std::string state = to_string(state_);
+    if (running_ == msg::TRANSITION_CONFIGURE) state += ", configuring";
+    if (running_ == msg::TRANSITION_ACTIVATE) state += ", activating";
+    throw ServiceError(msg::STATUS_UNAVAILABLE,
+                       "component '" + name_ + "' is starting (state: " + state + "); retry when it is active",
+                       ReplyCaching::kNotCached);
+  }
+  throw ServiceError(msg::STATUS_FAILED_PRECONDITION,
+                     "component '" + name_ + "' is not active (state: " + to_string(state_) + ")",
+                     ReplyCaching::kNotCached);
+}
+
 void Component::set_state(LifecycleState state, const std::string& message) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     state_ = state;
     status_message_ = message;
+    if (state == msg::LIFECYCLE_ACTIVE) starting_ = false;
   }
   publish_status();
 }
@@ -186,11 +215,20 @@ void Component::set_state(LifecycleState state, const std::string& message) {
 TransitionResult Component::change_state(LifecycleTransition transition) {
   std::lock_guard<std::mutex> lock(transition_mutex_);
   const LifecycleState before = state();
+  {
+    std::lock_guard<std::mutex> state_lock(state_mutex_);
+    running_ = transition;
+  }
   TransitionResult result;
   try {
     result = run_transition(transition);
   } catch (const std::exception& e) {
     result = TransitionResult::failure(e.what());
+    end_starting();  // a callback threw: the component will not come up by itself
+  }
+  {
+    std::lock_guard<std::mutex> state_lock(state_mutex_);
+    running_.reset();
   }
   if (result.success) {
     log(std::string(to_string(transition)) + ": " + to_string(before) + " -> " + to_string(state()));
@@ -207,32 +245,44 @@ TransitionResult Component::run_transition(LifecycleTransition transition) {
                                      "' while it is " + to_string(current));
   };
   switch (transition) {
+    // Starting (see starting()) ends with a failed configure or activate and with a cleanup or shutdown that is
+    // not refused as invalid; set_state ends it at the first activation.
     case msg::TRANSITION_CONFIGURE: {
       if (current != msg::LIFECYCLE_UNCONFIGURED) return invalid();
       TransitionResult result = on_configure();
-      if (result.success) set_state(msg::LIFECYCLE_INACTIVE, "");
+      if (result.success) {
+        set_state(msg::LIFECYCLE_INACTIVE, "");
+      } else {
+        end_starting();
+      }
       return result;
     }
     case msg::TRANSITION_ACTIVATE: {
       if (current != msg::LIFECYCLE_INACTIVE) return invalid();
       TransitionResult result = on_activate();
-      if (result.success) set_state(msg::LIFECYCLE_ACTIVE, "");
+      if (result.success) {
+        set_state(msg::LIFECYCLE_ACTIVE, "");
+      } else {
+        end_starting();
+      }
       return result;
     }
     case msg::TRANSITION_DEACTIVATE: {
-      if (current != msg::LIFECYCLE_ACTIVE) return invalid();
+      if (current != msg::LIFECYCLE_ACTIVE) return invalid();  // so starting has ended already
       TransitionResult result = on_deactivate();
       if (result.success) set_state(msg::LIFECYCLE_INACTIVE, "");
       return result;
     }
     case msg::TRANSITION_CLEANUP: {
       if (current != msg::LIFECYCLE_INACTIVE) return invalid();
+      end_starting();
       TransitionResult result = on_cleanup();
       if (result.success) set_state(msg::LIFECYCLE_UNCONFIGURED, "");
       return result;
     }
     case msg::TRANSITION_SHUTDOWN: {
       if (current == msg::LIFECYCLE_FINALIZED) return invalid();
+      end_starting();
       if (current == msg::LIFECYCLE_ACTIVE) on_deactivate();
       on_shutdown();
       set_state(msg::LIFECYCLE_FINALIZED, "");

@@ -95,9 +95,9 @@ TEST(Component, LifecycleThroughItsServices) {
   EXPECT_EQ(change(msg::TRANSITION_CONFIGURE).state(), msg::LIFECYCLE_INACTIVE);
   msg::EchoRequest echo;
   echo.text("hi");
-  // Configured but not active: its own service refuses.
+  // Configured but not active yet: its own service refuses, retryably (test_component_starting.cpp has more).
   EXPECT_EQ((call<msg::EchoRequestPubSubType, msg::EchoReplyPubSubType>(tool, "counter/echo", echo).status().code()),
-            msg::STATUS_FAILED_PRECONDITION);
+            msg::STATUS_UNAVAILABLE);
   EXPECT_EQ(change(msg::TRANSITION_ACTIVATE).state(), msg::LIFECYCLE_ACTIVE);
   EXPECT_EQ((call<msg::EchoRequestPubSubType, msg::EchoReplyPubSubType>(tool, "counter/echo", echo).text()), "hi");
 

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -69,6 +70,14 @@ class Component {
   const std::string& name() const { return name_; }
   const std::string& type() const { return type_; }
   LifecycleState state() const;
+  /// Whether the component is on its way up: from its construction until it first becomes active, while it is
+  /// UNCONFIGURED or INACTIVE, including while on_configure or on_activate runs (a process just started or
+  /// restarted by a supervisor, or started with --no-activate and not yet brought up). Starting ends for good
+  /// at the first activation, at a cleanup or shutdown (deliberate, even before any activation), and when
+  /// on_configure or on_activate fails (the component will not come up by itself); a refused transition
+  /// (activate while unconfigured) changes nothing. A component that was active once is never starting again,
+  /// even configured anew after a deactivate and cleanup.
+  bool starting() const;
   std::shared_ptr<Participant> participant() const { return participant_; }
 
   /// Runs one lifecycle transition. Invalid transitions (e.g. activate while unconfigured) fail with a message.
@@ -105,7 +114,14 @@ class Component {
     return config;
   }
 
-  /// A service that answers FAILED_PRECONDITION unless the component is active.
+  /// A service whose handler runs only while the component is active. Otherwise the request is refused without
+  /// running it, and the refusal is not kept in the server's reply cache, so a resend of the same header once
+  /// the component is active is executed (ReplyCaching::kNotCached):
+  ///  - while starting() (see there): STATUS_UNAVAILABLE "component 'NAME' is starting (state: unconfigured,
+  ///    configuring); retry when it is active" — retryable, like a full queue or a lost server;
+  ///  - otherwise (deactivated, cleaned up, finalized, or a failed configure/activate): STATUS_FAILED_PRECONDITION
+  ///    "component 'NAME' is not active (state: inactive)" — the component was taken out of service.
+  /// The decision is refuse_unless_active (component.cpp).
   template <class RequestPubSubType, class ReplyPubSubType>
   std::unique_ptr<ServiceServer<RequestPubSubType, ReplyPubSubType>> create_service(
       const std::string& service,
@@ -114,11 +130,7 @@ class Component {
     using Reply = typename ReplyPubSubType::type;
     register_service_name(service);
     auto guarded = [this, handler = std::move(handler)](const Request& request) -> Reply {
-      const LifecycleState current = state();
-      if (current != stap::msg::LIFECYCLE_ACTIVE) {
-        throw ServiceError(stap::msg::STATUS_FAILED_PRECONDITION,
-                           "component '" + name_ + "' is not active (state: " + to_string(current) + ")");
-      }
+      refuse_unless_active();
       ++requests_served_;
       return handler(request);
     };
@@ -130,6 +142,9 @@ class Component {
 
  private:
   void apply_parameter_file();
+  /// Returns while active; otherwise throws the ServiceError create_service documents.
+  void refuse_unless_active() const;
+  void end_starting();
   void register_service_name(const std::string& service);
   void publish_status();
   void heartbeat_loop();
@@ -145,6 +160,8 @@ class Component {
   mutable std::mutex state_mutex_;
   std::mutex transition_mutex_;
   LifecycleState state_ = stap::msg::LIFECYCLE_UNCONFIGURED;
+  bool starting_ = true;                        // see starting()
+  std::optional<LifecycleTransition> running_;  // the transition change_state runs now
   std::string status_message_;
   std::vector<std::string> services_;
   std::atomic<uint64_t> requests_served_{0};
