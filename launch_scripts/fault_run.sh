@@ -8,9 +8,10 @@
 # Hook Reach 1 (seeds 0..N-1, one at a time, through stapctl solve). During K of them, drawn at random
 # (--seed, default the shell's PID; printed), a random process of the graph (sim_server, skill_server or the
 # container of planner, task_planner and executive) is killed with SIGKILL 0.1-0.8 s into the solve; the next
-# solve starts once the supervisor has it back. Each solve is classified: served (a result), unavailable
-# (STATUS_UNAVAILABLE), starting (FAILED_PRECONDITION "not active": the restarted executive answered while it
-# was still configuring), error (another status) or unanswered (no answer within 120 s). Writes DIR/faults.csv
+# solve starts once the supervisor has it back. Each solve is classified: served (a result), starting
+# (STATUS_UNAVAILABLE "component 'NAME' is starting": a restarted component, the executive itself or one it
+# called, answered before it was active), unavailable (another STATUS_UNAVAILABLE), error (another status) or
+# unanswered (no answer within 120 s). Writes DIR/faults.csv
 # (solve,seed,killed,outcome,seconds,message) and prints the totals; exit status 1 when a request was unanswered
 # or answered with another error. Defaults: 10 solves, 2 kills, DIR a temporary directory.
 set -euo pipefail
@@ -25,7 +26,7 @@ while [ $# -gt 0 ]; do
     --kills) kills="${2-}"; shift 2 ;;
     --seed) seed="${2-}"; shift 2 ;;
     --out) out="${2-}"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "fault_run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -73,10 +74,10 @@ for ((i = 0; i < solves; i++)); do
     outcome=served message="$(grep '^task success:' "$work/solve.out" | tr ',' ' ')"
   elif [ "$status" -eq 124 ] || grep -q STATUS_TIMEOUT "$work/solve.err"; then
     outcome=unanswered
+  elif grep -q "STATUS_UNAVAILABLE: .*component '[^']*' is starting" "$work/solve.err"; then
+    outcome=starting  # a restarted component answered before it was active (relayed: "sim/reset: component ...")
   elif grep -q STATUS_UNAVAILABLE "$work/solve.err"; then
     outcome=unavailable
-  elif grep -q "STATUS_FAILED_PRECONDITION: component '.*' is not active" "$work/solve.err"; then
-    outcome=starting  # a restarted component answered before it was active
   else
     outcome=error
   fi
