@@ -17,7 +17,7 @@ struct ComponentTopics {
 
 /// Creates each component (TYPE from lib<package>_components.so, as stap_container does) on one participant of
 /// `domain_id`, configures it (every component creates its services, publishers and subscriptions there;
-/// none is activated, so any stray request is answered FAILED_PRECONDITION), and reads the topics of every
+/// none is activated, so any stray request is refused: UNAVAILABLE "is starting"), and reads the topics of every
 /// writer and reader of that participant. A component calls services lazily, at request time; what it calls
 /// is declared by its parameters whose names end in `_service`: a component name V gives `rq/stap/V/*` to
 /// publish and `rr/stap/V/*` and `rt/stap/V/*` (the served component's state) to subscribe; a service name

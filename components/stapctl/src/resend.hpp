@@ -1,9 +1,11 @@
 #pragma once
 
 // stapctl solve --resend-after-restart S: a solve whose executive died under it (UNAVAILABLE: the server left
-// the graph; or no reply in time) is sent again, with the same header, once an executive of that name is back
-// and active. A restarted executive with a journal (journal_dir) answers it from the journal: aborted when the
-// old one died while it ran, or the reply the old one had finished. The same header makes the resend safe
+// the graph; or no reply in time), or that reached a restarted executive still starting (UNAVAILABLE
+// "component 'executive' is starting"), is sent again, with the same header, once an executive of that name is
+// back and active. A restarted executive with a journal (journal_dir) answers it from the journal: aborted when
+// the old one died while it ran, or the reply the old one had finished; one it never started runs now (a
+// component's refusal while starting is not kept in the reply cache). The same header makes the resend safe
 // wherever it lands: a server that has the request running ignores it, one that answered it answers again.
 //
 // ServiceClient numbers every call itself, so the resend goes through a writer and a reader of its own on the
