@@ -7,6 +7,9 @@
 /// itself (its proprioception: a real arm knows what it holds, the camera may not see it in the fingers).
 /// An object hidden now (the hand over the rack's tags, boxes on them) keeps its last perceived state as long
 /// as no executed step has moved it (was its first argument) since; one never seen is absent, never guessed.
+/// A box's yaw, which the camera fixes only modulo its footprint's symmetry, is given as the equivalent yaw nearest
+/// the robot's own for that box (the robot executes primitives in its frame of the box); a box the robot does not
+/// know keeps the camera's.
 ///
 /// On the simulated cell the camera is the synthetic one: the robot's true snapshot is rendered with the
 /// noise model and sent in the perceive request (closed loop through the camera: the simulator renders its
