@@ -57,6 +57,9 @@ if(BUILD_TESTING)
   # The executive SIGKILLed mid-solve and restarted on the same journal_dir: the resent request is answered aborted.
   add_test(NAME executive_journal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_executive_journal.sh ${ROOT})
   set_tests_properties(executive_journal PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=152")
+  # An executive still starting answers UNAVAILABLE 'is starting', uncached: stapctl's resend once active is planned.
+  add_test(NAME resend_while_starting COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_resend_while_starting.sh ${ROOT})
+  set_tests_properties(resend_while_starting PROPERTIES TIMEOUT 120 ENVIRONMENT "STAP_DOMAIN_ID=159")
   # The graph across three network namespaces joined by veth pairs (config/dds/lan.xml, UDP only): the same plan.
   add_test(NAME graph_across_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/test_lan_hosts.sh ${ROOT}
     ${CMAKE_CURRENT_BINARY_DIR}/lan_hosts_out)

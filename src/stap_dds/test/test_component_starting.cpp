@@ -14,7 +14,7 @@
 
 // How a component's services answer before it is active: UNAVAILABLE while it is starting, FAILED_PRECONDITION
 // once it was taken out of service, and neither answer is cached, so a resend of the same header runs once the
-// component is active. Domains 157-159.
+// component is active. Domains 157-158 (159: the system test resend_while_starting).
 
 namespace stap::dds {
 namespace {
@@ -189,16 +189,16 @@ TEST(ComponentStarting, TakenOutOfServiceAnswersFailedPreconditionUncached) {
 
 TEST(ComponentStarting, AFailedConfigureOrACleanupEndsStartingARefusedTransitionDoesNot) {
   {
-    Gate gate(159, "refused");
+    Gate gate(157, "refused");  // names of its own: shares domain 157 with the first test
     EXPECT_FALSE(gate.change_state(msg::TRANSITION_ACTIVATE).success);  // invalid while unconfigured: nothing ran
     EXPECT_TRUE(gate.starting());
     ASSERT_TRUE(gate.change_state(msg::TRANSITION_CONFIGURE).success);
     ASSERT_TRUE(gate.change_state(msg::TRANSITION_CLEANUP).success);  // deliberate, before any activation
     EXPECT_FALSE(gate.starting());
   }
-  Gate gate(159, "broken");
+  Gate gate(157, "broken");
   gate.fail_configure = true;
-  RawCaller caller(159, "broken/echo");
+  RawCaller caller(157, "broken/echo");
   EXPECT_FALSE(gate.change_state(msg::TRANSITION_CONFIGURE).success);
   EXPECT_FALSE(gate.starting());
   const auto reply = caller.ask(1, "x");
