@@ -68,9 +68,11 @@ stap::msg::EchoRequest request(const std::string& text) {
   return message;
 }
 
+// A call's timeout includes discovery and the security handshake (PKI-DH, permissions) of a new participant pair,
+// which took over 3 s on the loaded 2-core machine; these tests are about who talks, not how fast.
 CallOptions quick() {
   CallOptions options;
-  options.timeout = 3000ms;
+  options.timeout = 10000ms;
   return options;
 }
 
