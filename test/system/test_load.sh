@@ -19,8 +19,10 @@ for run in solve_plan rollout; do
 done
 [ "$(jq .sent "$out/solve_plan.json")" -eq 16 ] || fail "16 solves sent"
 [ "$(jq .replies "$out/solve_plan.json")" -eq 16 ] || fail "16 solves answered"
-# One executing and 4 queued when all 16 arrive at once: at least 5 results; the rest refused, none lost.
-[ "$(jq .results "$out/solve_plan.json")" -ge 5 ] || fail "at least 5 solve results"
+# The executive's queue holds 4 (queue_capacity): at least 4 results, 5 when the first request was taken for
+# execution before the others arrived (a race the DDS listener decides: the clean-clone CI run once got 4); the
+# rest refused, none lost (checked above: every admitted request executed, exactly one reply each).
+[ "$(jq .results "$out/solve_plan.json")" -ge 4 ] || fail "at least 4 solve results"
 [ "$(jq '.results + .refusals' "$out/solve_plan.json")" -eq 16 ] || fail "results + refusals = 16"
 [ "$(jq .results "$out/rollout.json")" -eq 100 ] || fail "100 rollout results (skill_server's queue of 16 > 4 clients)"
 grep -q 'ok: every process shut down cleanly' "$out/log.txt" || fail "clean shutdown"
