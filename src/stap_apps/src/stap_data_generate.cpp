@@ -128,6 +128,28 @@ int summarise(const std::string& data_dir, const std::string& primitive, bool ve
 
 enum ReportField { kKept, kExecutions, kSuccesses, kDone };
 
+/// A complete shard is kept only if it was generated with these settings and this action sampler: a dataset
+/// must not mix shards of two configurations. Nothing is deleted; the user chooses.
+/// @throws nn::FileFormatError naming the shard's manifest and the first setting that differs.
+void refuse_other_settings(const std::string& stem, const std::string& primitive,
+                           const data::DatasetGeneratorConfig& config) {
+  const Json recorded = nn::read_dataset_shard_info(stem, primitive).generator;
+  const Json expected = data::generator_manifest(config);
+  if (recorded == expected) return;
+  std::string difference;
+  for (const auto& [key, value] : expected.items()) {
+    const bool same = recorded.contains(key) && recorded.at(key) == value;
+    if (!same) {
+      difference = "generator." + key + " is " + (recorded.contains(key) ? recorded.at(key).dump() : "absent") +
+                   " there, " + value.dump() + " here";
+      break;
+    }
+  }
+  if (difference.empty()) difference = "its generator block has settings this build does not know";
+  throw nn::FileFormatError(stem + ".json was generated with other settings (" + difference +
+                            "); move the shard away or generate into another --out");
+}
+
 }  // namespace
 
 int data_generate(const DataGenerateOptions& o) {
@@ -137,7 +159,11 @@ int data_generate(const DataGenerateOptions& o) {
   std::vector<std::uint32_t> todo;
   for (std::uint64_t k = o.shards.first; k < o.shards.last; ++k) {
     const std::string stem = nn::dataset_shard_stem(o.out, o.primitive, static_cast<std::uint32_t>(k));
-    if (!nn::dataset_shard_complete(stem)) todo.push_back(static_cast<std::uint32_t>(k));
+    if (!nn::dataset_shard_complete(stem)) {
+      todo.push_back(static_cast<std::uint32_t>(k));
+    } else {
+      refuse_other_settings(stem, o.primitive, config);
+    }
   }
   const long total = static_cast<long>(todo.size()) * config.shard_size;
   std::printf("stap_data generate %s: %zu of %llu shards to generate (%d samples each) in %s, %d workers\n",

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The dataset pipeline on a tiny configuration: stap_data generates two small shards of Pick over two worker
-# processes, a second run resumes (nothing to do), the summary names a corrupt shard and a missing directory,
+# processes, a second run resumes (nothing to do), other settings over complete shards are refused, the summary names a corrupt shard and a missing directory,
 # then the critic, the actor and the dynamics model train on the shards for a few steps and install a model,
 # which `stap_data evaluate` measures on held-out episodes (and resumes).
 #   dataset_pipeline_tiny.sh STAP_DATA STAP_TRAIN OUTDIR
@@ -25,6 +25,12 @@ cmp "$out/data/pick/shard_00001.safetensors" "$out/again/pick/shard_00001.safete
 # Resume: complete shards are not generated again.
 "$stap_data" generate pick --out "$out/data" --shards 0:2 --shard-size 24 --quiet > "$out/resume.txt" 2>&1 || fail "resume"
 grep -q "0 of 2 shards to generate" "$out/resume.txt" || fail "resume regenerated shards"
+# Other settings over complete shards are refused, naming the shard and the setting; the shard is kept.
+if "$stap_data" generate pick --out "$out/data" --shards 0:1 --shard-size 24 --set heuristic_noise=0.1 --quiet \
+  > "$out/other.txt" 2>&1; then fail "other settings over a complete shard passed"; fi
+grep -q "shard_00000.json was generated with other settings (generator.heuristic_noise" "$out/other.txt" \
+  || fail "the shard and the setting are not named"
+cmp "$out/data/pick/shard_00001.safetensors" "$out/again/pick/shard_00001.safetensors" || fail "a refused run changed a shard"
 
 # Bad input: a missing directory and a corrupt shard are named.
 if "$stap_data" summary pick --data "$out/nowhere" > "$out/missing.txt" 2>&1; then fail "a missing directory passed"; fi

@@ -70,8 +70,14 @@ nn::DatasetShardInfo ShardGenerator::shard_info(std::uint32_t index) const {
     info.call_symbolic_state.push_back(c.state);
   }
   info.failure_reasons = failure_reason_names();
-  info.generator = nn::config_to_json(config_);
+  info.generator = generator_manifest(config_);
   return info;
+}
+
+nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config) {
+  nlohmann::ordered_json j = nn::config_to_json(config);
+  j["action_sampler"] = kDatasetActionSamplerVersion;
+  return j;
 }
 
 GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function<void(const ShardProgress&)>& progress,

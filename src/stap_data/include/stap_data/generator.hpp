@@ -74,6 +74,10 @@ struct DatasetGeneratorConfig {
   }
 };
 
+/// The generator block of a shard's manifest: the config (its serialisation) and the action sampler's version
+/// (kDatasetActionSamplerVersion). Two shards belong to one dataset only if their blocks are equal.
+nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config);
+
 /// Counts of one shard's generation so far.
 struct ShardProgress {
   long executions = 0;
