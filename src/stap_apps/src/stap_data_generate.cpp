@@ -133,7 +133,8 @@ enum ReportField { kKept, kExecutions, kSuccesses, kDone };
 /// @throws nn::FileFormatError naming the shard's manifest and the first setting that differs.
 void refuse_other_settings(const std::string& stem, const std::string& primitive,
                            const data::DatasetGeneratorConfig& config) {
-  const Json recorded = nn::read_dataset_shard_info(stem, primitive).generator;
+  Json recorded = nn::read_dataset_shard_info(stem, primitive).generator;
+  if (!recorded.contains("action_sampler")) recorded["action_sampler"] = 1;  // written before it was recorded
   const Json expected = data::generator_manifest(config);
   if (recorded == expected) return;
   std::string difference;

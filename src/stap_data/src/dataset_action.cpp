@@ -3,8 +3,11 @@
 #include <algorithm>
 
 #include "stap_sim/heuristics.hpp"
+#include "stap_sim/place_position.hpp"
 
 namespace stap::data {
+
+int dataset_action_sampler_version(sim::Skill skill) { return skill == sim::Skill::kPlace ? 3 : 1; }
 
 sim::Action dataset_action(sim::Skill skill, const WorldSnapshot& state, const std::vector<std::string>& arguments,
                            std::mt19937_64& rng, const DatasetActionOptions& options) {
@@ -22,8 +25,18 @@ sim::Action dataset_action(sim::Skill skill, const WorldSnapshot& state, const s
   // extents (the rack's 0.22 × 0.32 m top, the table's reachable band), so a uniform value is a uniform
   // position. Scaling by the top's half extents in metres instead would crowd 90 % of the dataset into the
   // middle centimetres of the rack, where a box already standing there makes every sample a collision.
-  a[0] = uniform(rng);
-  a[1] = uniform(rng);
+  // Rejection keeps the positions whose pre-pose the workspace check admits (Place's x and y are not scaled:
+  // normalised and physical values are equal).
+  const SceneObject* target = state.find_object(arguments.at(1));
+  const auto reachable = [&](double x, double y) {
+    const Eigen::Vector2d xy = sim::place_position_xy(*target, target->state.pose, x, y);
+    return xy.x() >= options.workspace_x_min && xy.norm() < options.workspace_radius;
+  };
+  for (int attempt = 0; attempt < std::max(1, options.reachable_place_attempts); ++attempt) {
+    a[0] = uniform(rng);
+    a[1] = uniform(rng);
+    if (reachable(a[0], a[1])) break;
+  }
   a[3] = uniform(rng);
   std::normal_distribution<double> noise(0.0, options.noise_stddev);
   for (double& v : a) v = std::clamp(v + noise(rng), -1.0, 1.0);

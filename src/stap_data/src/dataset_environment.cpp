@@ -89,10 +89,8 @@ SkillObservation DatasetSkillEnvironment::reset(std::uint64_t seed) {
 
 ActionVector DatasetSkillEnvironment::sample_heuristic_action() {
   if (!active_) throw FailedPreconditionError("sample_heuristic_action without a current episode: reset() first");
-  DatasetActionOptions options;
-  options.heuristic_probability = config_.heuristic_probability;
-  options.noise_stddev = config_.heuristic_noise;
-  return sim::to_action_vector(dataset_action(skill_, scene_.scene.snapshot, arguments(), sampler_rng_, options));
+  return sim::to_action_vector(
+      dataset_action(skill_, scene_.scene.snapshot, arguments(), sampler_rng_, action_options(config_)));
 }
 
 SkillStepResult DatasetSkillEnvironment::step(const ActionVector& action) {

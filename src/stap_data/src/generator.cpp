@@ -74,9 +74,19 @@ nn::DatasetShardInfo ShardGenerator::shard_info(std::uint32_t index) const {
   return info;
 }
 
+DatasetActionOptions action_options(const DatasetGeneratorConfig& config) {
+  DatasetActionOptions options;
+  options.heuristic_probability = config.heuristic_probability;
+  options.noise_stddev = config.heuristic_noise;
+  const sim::SimulationConfig simulation = simulation_for_preset(config.simulator_preset);
+  options.workspace_x_min = simulation.workspace_x_min;
+  options.workspace_radius = simulation.workspace_radius;
+  return options;
+}
+
 nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config) {
   nlohmann::ordered_json j = nn::config_to_json(config);
-  j["action_sampler"] = kDatasetActionSamplerVersion;
+  j["action_sampler"] = dataset_action_sampler_version(*sim::parse_skill(config.primitive));
   return j;
 }
 
@@ -118,10 +128,7 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     const sim::SkeletonAction& action = table.calls[call].action;
     const WorldSnapshot& state = drawn->scene.snapshot;
     std::mt19937_64 action_rng(nn::derive_seed(seed, kActionStream, 0));
-    DatasetActionOptions sampler;
-    sampler.heuristic_probability = config_.heuristic_probability;
-    sampler.noise_stddev = config_.heuristic_noise;
-    const sim::Action a = dataset_action(skill_, state, action.args, action_rng, sampler);
+    const sim::Action a = dataset_action(skill_, state, action.args, action_rng, action_options(config_));
 
     sim::Simulator& simulator = scenes_->simulator(call);
     simulator.restore(state);

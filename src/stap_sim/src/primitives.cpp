@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "stap_sim/place_position.hpp"
 #include "stap_sim/scene.hpp"
 
 namespace stap::sim::detail {
@@ -135,18 +136,8 @@ void run_place(Episode& ep, const PrimitiveArguments& args, const std::array<dou
   const SceneObject& target_spec = world.object(target).spec;
   const Pose target_pose = ep.pose(target);
   const double top = world.object_aabb(target).max().z();
-  Eigen::Vector3d xy;
-  double target_yaw = 0.0;
-  if (target_spec.kind == ObjectKind::kTable) {
-    // The reference overrides the table's bbox with the reachable band x ∈ [0.28, 0.70], y ∈ ±0.449.
-    xy = Eigen::Vector3d(0.28 + 0.5 * (p[0] + 1.0) * (0.70 - 0.28), 0.449 * p[1], 0.0);
-  } else {
-    const LocalExtents e = local_extents(target_spec);
-    const Eigen::Vector3d local(e.min.x() + 0.5 * (p[0] + 1.0) * (e.max.x() - e.min.x()),
-                                e.min.y() + 0.5 * (p[1] + 1.0) * (e.max.y() - e.min.y()), 0.0);
-    xy = target_pose.position + target_pose.orientation * local;
-    target_yaw = yaw_of(target_pose.orientation);
-  }
+  const Eigen::Vector2d xy = place_position_xy(target_spec, target_pose, p[0], p[1]);
+  const double target_yaw = target_spec.kind == ObjectKind::kTable ? 0.0 : yaw_of(target_pose.orientation);
   // z: height of the end-effector point above the target's top surface.
   const Eigen::Isometry3d contact =
       make_pose(Eigen::Vector3d(xy.x(), xy.y(), top + p[2]), top_down_quaternion(target_yaw + p[3]));

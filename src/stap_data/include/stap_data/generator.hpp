@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "stap_core/config.hpp"
+#include "stap_data/dataset_action.hpp"
 #include "stap_data/dataset_scenes.hpp"
 #include "stap_data/symbolic_state.hpp"
 #include "stap_nn/dataset_shard.hpp"
@@ -74,8 +75,12 @@ struct DatasetGeneratorConfig {
   }
 };
 
+/// The action sampler's options of a dataset: the config's heuristic probability and noise, the workspace of
+/// its simulator preset.
+DatasetActionOptions action_options(const DatasetGeneratorConfig& config);
+
 /// The generator block of a shard's manifest: the config (its serialisation) and the action sampler's version
-/// (kDatasetActionSamplerVersion). Two shards belong to one dataset only if their blocks are equal.
+/// (dataset_action_sampler_version). Two shards belong to one dataset only if their blocks are equal.
 nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config);
 
 /// Counts of one shard's generation so far.
