@@ -12,7 +12,7 @@
 # from their checkpoints). Settings (environment): STAP_DATA_DIR (default out/data), STAP_DATA_SHARDS (shard
 # indices A:B, default 0:6: 300k samples of 50k), STAP_DATA_SHARD_SIZE (50000), STAP_DATA_WORKERS (2),
 # STAP_DATA_SEED (0), STAP_DATASET_RUNS (run directories, default out/dataset), STAP_MODELS_DIR (default
-# models/dataset), STAP_CRITIC_BUDGET (s, 1800), STAP_ACTOR_BUDGET (s, 900), STAP_DYNAMICS_STEPS (20000),
+# models/dataset), STAP_CRITIC_BUDGET (s, 1800), STAP_ACTOR_BUDGET (s, 900), STAP_DYNAMICS_STEPS (100000),
 # STAP_STAGES (default "generate critic actor dynamics"), STAP_TRAIN_THREADS (2).
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
@@ -56,8 +56,8 @@ for p in "${primitives[@]}"; do
       || die "stap_train actor $p failed (re-run this script to resume)"
   fi
   if [[ $stages == *" dynamics "* ]]; then
-    log "dynamics of $p: ${STAP_DYNAMICS_STEPS:-20000} steps on the successful transitions, run directory $run/dynamics"
-    stap_train dynamics "$p" --data "$data" --steps "${STAP_DYNAMICS_STEPS:-20000}" --out "$run/dynamics" \
+    log "dynamics of $p: ${STAP_DYNAMICS_STEPS:-100000} steps on the successful transitions, run directory $run/dynamics"
+    stap_train dynamics "$p" --data "$data" --steps "${STAP_DYNAMICS_STEPS:-100000}" --out "$run/dynamics" \
       --models "$models" || die "stap_train dynamics $p failed (re-run this script to resume)"
   fi
 done
