@@ -13,7 +13,8 @@
 # called, answered before it was active), unavailable (another STATUS_UNAVAILABLE), error (another status) or
 # unanswered (no answer within 120 s). Writes DIR/faults.csv
 # (solve,seed,killed,outcome,seconds,message) and prints the totals; exit status 1 when a request was unanswered
-# or answered with another error. Defaults: 10 solves, 2 kills, DIR a temporary directory.
+# or answered with another error, and then the components' logs are copied into DIR too. Defaults: 10 solves,
+# 2 kills, DIR a temporary directory.
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 stap_source_workspace
@@ -96,5 +97,7 @@ for ((i = 0; i < solves; i++)); do
 done
 planning_graph_stop >/dev/null || true
 lost=$((totals[unanswered] + totals[error]))
+# A lost request is a bug to chase: keep the components' logs beside the CSV.
+[ "$lost" -eq 0 ] || cp "$work"/*.log "$out"/ 2>/dev/null || true
 log "$solves solves, $kills kills: ${totals[served]} served, ${totals[unavailable]} unavailable, ${totals[starting]} refused while starting, ${totals[error]} other errors, ${totals[unanswered]} unanswered (lost or unanswered: $lost); $out/faults.csv"
 [ "$lost" -eq 0 ]
