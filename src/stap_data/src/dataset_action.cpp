@@ -29,8 +29,8 @@ sim::Action dataset_action(sim::Skill skill, const WorldSnapshot& state, const s
   // normalised and physical values are equal).
   const SceneObject* target = state.find_object(arguments.at(1));
   const auto reachable = [&](double x, double y) {
-    const Eigen::Vector2d xy = sim::place_position_xy(*target, target->state.pose, x, y);
-    return xy.x() >= options.workspace_x_min && xy.norm() < options.workspace_radius;
+    return sim::workspace_admits(sim::place_position_xy(*target, target->state.pose, x, y), options.workspace_x_min,
+                                 options.workspace_radius);
   };
   for (int attempt = 0; attempt < std::max(1, options.reachable_place_attempts); ++attempt) {
     a[0] = uniform(rng);

@@ -38,8 +38,8 @@ void expect_positions_cover_the_reachable_top(const std::string& target) {
   const SceneObject& object = *environment.scene().snapshot.find_object(target);
   const DatasetActionOptions defaults;
   const auto reachable = [&](double x, double y) {
-    const Eigen::Vector2d xy = sim::place_position_xy(object, object.state.pose, x, y);
-    return xy.x() >= defaults.workspace_x_min && xy.norm() < defaults.workspace_radius;
+    return sim::workspace_admits(sim::place_position_xy(object, object.state.pose, x, y), defaults.workspace_x_min,
+                                 defaults.workspace_radius);
   };
   double grid_min_x = 1, grid_max_x = -1, grid_min_y = 1, grid_max_y = -1;
   int reachable_cells = 0;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "stap_motion/inverse_kinematics.hpp"
+#include "stap_sim/place_position.hpp"
 
 namespace stap::sim::detail {
 namespace {
@@ -103,7 +104,7 @@ bool Episode::fail(FailureReason reason, std::string message, bool truncated) {
 Eigen::Isometry3d Episode::end_effector() const { return model_.end_effector_pose(joints_); }
 
 bool Episode::in_workspace(const Eigen::Vector3d& p) const {
-  return p.x() >= config_.workspace_x_min && std::hypot(p.x(), p.y()) < config_.workspace_radius;
+  return workspace_admits(p.head<2>(), config_.workspace_x_min, config_.workspace_radius);
 }
 
 bool Episode::upright(int object) const {

@@ -1,5 +1,7 @@
 #include "stap_sim/place_position.hpp"
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 #include "stap_sim/scene.hpp"
@@ -12,6 +14,10 @@ Eigen::Vector2d place_position_xy(const SceneObject& target, const Pose& target_
   const Eigen::Vector3d local(e.min.x() + 0.5 * (x + 1.0) * (e.max.x() - e.min.x()),
                               e.min.y() + 0.5 * (y + 1.0) * (e.max.y() - e.min.y()), 0.0);
   return (target_pose.position + target_pose.orientation * local).head<2>();
+}
+
+bool workspace_admits(const Eigen::Vector2d& xy, double workspace_x_min, double workspace_radius) {
+  return xy.x() >= workspace_x_min && std::hypot(xy.x(), xy.y()) < workspace_radius;
 }
 
 }  // namespace stap::sim

@@ -17,4 +17,8 @@ namespace stap::sim {
 /// its pose.
 Eigen::Vector2d place_position_xy(const SceneObject& target, const Pose& target_pose, double x, double y);
 
+/// Whether the primitives' workspace check admits a pose at world x-y `xy`: x ≥ `workspace_x_min` and a
+/// distance from the robot base below `workspace_radius` (SimulationConfig's fields of those names).
+bool workspace_admits(const Eigen::Vector2d& xy, double workspace_x_min, double workspace_radius);
+
 }  // namespace stap::sim
