@@ -49,20 +49,29 @@ stap::dds::TransitionResult Executive::on_configure() {
       participant(), stap::dds::topic_name(name() + "/result_v2"), stap::dds::QosPreset::kLatchedState);
   stap::dds::ServiceOptions queue;
   queue.queue_capacity = static_cast<std::size_t>(config.queue_capacity);
+  // Requests are journalled as they arrive (the intake), not when their turn comes: one waiting in the queue
+  // when the executive dies is answered aborted after the restart, like the one that was running.
   solve_ = create_service<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
       name() + "/solve",
       [this](const msg::SolveRequest& r) {
-        return journalled<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
+        return journal_run<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
             journal_.get(), "solve", r, [this](const msg::SolveRequest& q) { return solve(q); });
       },
-      queue);
+      queue,
+      [this](const msg::SolveRequest& r) {
+        return journal_intake<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(journal_.get(), "solve", r);
+      });
   solve_v2_ = create_service<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
       name() + "/solve_v2",
       [this](const msg::SolveRequestV2& r) {
-        return journalled<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
+        return journal_run<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(
             journal_.get(), "solve_v2", r, [this](const msg::SolveRequestV2& q) { return solve_v2(q); });
       },
-      queue);
+      queue,
+      [this](const msg::SolveRequestV2& r) {
+        return journal_intake<msg::SolveRequestV2PubSubType, msg::SolveReplyV2PubSubType>(journal_.get(),
+                                                                                          "solve_v2", r);
+      });
   cancel_service_ = create_service<msg::CancelRequestPubSubType, msg::CancelReplyPubSubType>(
       name() + "/cancel", [this](const msg::CancelRequest& r) { return run_.cancel(r); });
   return stap::dds::TransitionResult::ok();

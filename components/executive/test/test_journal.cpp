@@ -1,7 +1,8 @@
 // The executive's request journal without DDS: entries survive a reopen (a restart), an unfinished one comes
 // back aborted, files are replaced whole, corrupt and foreign files are reported by name and moved aside, a
 // second executive cannot share the directory, old entries are dropped; and journalled() answers a known
-// request from the journal instead of running it again; over DDS (domain 153), an executive started on a
+// request from the journal instead of running it again, and its intake records a request before its turn comes;
+// over DDS (domain 153), an executive started on a
 // journal answers a resend from it.
 
 #include <gtest/gtest.h>
@@ -282,6 +283,35 @@ msg::SolveRequest request_with_header(const std::string& client, std::uint64_t s
   request.task("hook_reach_1");
   request.seed(5);
   return request;
+}
+
+// The service server runs the intake as a request arrives: a request still waiting in the queue when the
+// executive dies is on disk, and after the restart its resend is answered aborted like the running one's.
+TEST(Journalled, AQueuedRequestIsJournalledAtIntakeAndAbortedAfterACrash) {
+  TempDir dir;
+  const msg::SolveRequest running = request_with_header("client.1", 1);
+  const msg::SolveRequest queued = request_with_header("client.2", 1);
+  {
+    Journal journal(dir.path(), 32, validate_solve_entry, {});
+    EXPECT_FALSE((journal_intake<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(&journal, "solve", running)));
+    EXPECT_FALSE((journal_intake<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(&journal, "solve", queued)));
+    const auto entry = journal.find({"solve", "client.2", 1});
+    ASSERT_TRUE(entry);
+    EXPECT_EQ(entry->state, JournalState::kAccepted);
+    // The executive is killed while the first runs and the second waits: neither reaches journal_run.
+  }
+  Journal journal(dir.path(), 32, validate_solve_entry, {});
+  EXPECT_EQ(journal.recovery().aborted, 2u);
+  int runs = 0;
+  const msg::SolveReply resent = journalled<msg::SolveRequestPubSubType, msg::SolveReplyPubSubType>(
+      &journal, "solve", queued, [&runs](const msg::SolveRequest&) {
+        ++runs;
+        return msg::SolveReply();
+      });
+  EXPECT_EQ(runs, 0);
+  EXPECT_EQ(resent.status().code(), msg::STATUS_UNAVAILABLE);
+  EXPECT_EQ(resent.status().message().rfind("aborted:", 0), 0u) << resent.status().message();
+  EXPECT_EQ(resent.header().client_id(), "client.2");
 }
 
 TEST(Journalled, AKnownRequestIsAnsweredFromTheJournalNotRunAgain) {

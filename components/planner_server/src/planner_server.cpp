@@ -43,6 +43,9 @@ stap::dds::TransitionResult PlannerServer::on_configure() {
       participant(), stap::dds::topic_name(name() + "/progress"), stap::dds::QosPreset::kEvents);
   plan_ = create_service<msg::PlanRequestPubSubType, msg::PlanReplyPubSubType>(
       name() + "/plan", [this](const msg::PlanRequest& r) { return plan(r); });
+  // A plan whose requester died (an executive killed mid-solve) is cancelled instead of running out its budget
+  // for nobody, so the next request, e.g. from the restarted executive, is served at once.
+  plan_->on_requester_left([this] { run_.cancel_all(); });
   cancel_service_ = create_service<msg::CancelRequestPubSubType, msg::CancelReplyPubSubType>(
       name() + "/cancel", [this](const msg::CancelRequest& r) { return run_.cancel(r); });
   return stap::dds::TransitionResult::ok();

@@ -1,5 +1,6 @@
 // planner_server over DDS: plans Hook Reach 1 with the shipped models in-process and through skill_server,
-// answers bad requests with INVALID_ARGUMENT and keeps serving, and Cancel stops a running plan.
+// answers bad requests with INVALID_ARGUMENT and keeps serving, and Cancel stops a running plan, as does the
+// departure of the plan's requester.
 // Domains 120-124 belong to planner_server's tests.
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "sim_server/conversions.hpp"
 #include "skill_server/skill_server.hpp"
 #include "stap_dds/names.hpp"
+#include "stap_dds/publisher.hpp"
 #include "stap_dds/service_client.hpp"
 #include "stap_dds/subscription.hpp"
 #include "stap_dds/testing.hpp"
@@ -170,6 +172,42 @@ TEST(PlannerServer, CancelStopsARunningPlan) {
   msg::PlanRequest small = hook_reach_request();
   small.sample_budget(2000);
   EXPECT_EQ(client.call(small, {120s, 1s}).status().code(), msg::STATUS_OK);
+}
+
+// The requester of a running plan dies (an executive killed mid-solve): the plan is cancelled at once instead of
+// running out its budget for nobody, and the next request is served.
+TEST(PlannerServer, PlanOfARequesterThatLeftIsCancelled) {
+  auto s = planner(124);
+  s->bring_up();
+  auto observer = participant(124);
+  stap::dds::Subscription<msg::PlanProgressPubSubType> progress(observer, stap::dds::topic_name("planner/progress"),
+                                                                stap::dds::QosPreset::kEvents);
+  PlanClient next_client(observer, "planner/plan");
+  ASSERT_TRUE(next_client.wait_for_server(10s));
+  {
+    // A requester of its own participant, as another process would be; it goes away with this scope.
+    auto requester = participant(124);
+    stap::dds::Publisher<msg::PlanRequestPubSubType> requests(
+        requester, stap::dds::request_topic_name("planner/plan"), stap::dds::QosPreset::kServices);
+    stap::dds::Subscription<msg::PlanReplyPubSubType> replies(
+        requester, stap::dds::reply_topic_name("planner/plan"), stap::dds::QosPreset::kServices);
+    ASSERT_TRUE(requests.wait_for_subscribers(1, 10s));
+    ASSERT_TRUE(replies.wait_for_publishers(1, 10s));
+    msg::PlanRequest request = hook_reach_request();
+    request.preset("paper");  // minutes on two cores
+    request.timeout_s(300);
+    request.header().client_id("dying-executive");
+    request.header().sequence_number(1);
+    ASSERT_TRUE(requests.publish(request));
+    ASSERT_TRUE(progress.wait_for_samples(1, 60s)) << "no progress from the running plan";
+  }
+  const auto left = std::chrono::steady_clock::now();
+  msg::PlanRequest small = hook_reach_request();
+  small.sample_budget(2000);
+  const auto reply = next_client.call(small, {120s, 1s});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - left).count();
+  EXPECT_EQ(reply.status().code(), msg::STATUS_OK) << reply.status().message();
+  EXPECT_LT(seconds, 60.0) << "the abandoned plan was not cancelled";
 }
 
 TEST(PlannerServer, PlansThroughSkillServer) {

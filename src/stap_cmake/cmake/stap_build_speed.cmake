@@ -23,10 +23,17 @@ if(STAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
     # "Precompiled headers"); the .gch is new after every clean build, hence the mtime/ctime entries.
     # CCACHE_BASEDIR makes the paths inside the workspace relative (colcon builds every package in
     # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries.
+    # Not with precompiled headers: a clang PCH names the absolute path of the header it was built from, so one
+    # restored from a clone at another path fails every TU that misses ("could not find file ... referenced by
+    # AST file"); without the base directory, entries of another path simply miss.
     get_filename_component(_stap_workspace "${CMAKE_BINARY_DIR}/../.." ABSOLUTE)
+    set(_stap_ccache_basedir CCACHE_BASEDIR=${_stap_workspace})
+    if(STAP_PCH)
+      set(_stap_ccache_basedir)
+    endif()
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
         CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        CCACHE_BASEDIR=${_stap_workspace} ${STAP_CCACHE_PROGRAM})
+        ${_stap_ccache_basedir} ${STAP_CCACHE_PROGRAM})
   endif()
 endif()
 
@@ -49,10 +56,19 @@ set(STAP_PCH_DDS ${STAP_PCH_CORE}
     <fastdds/dds/subscriber/DataReader.hpp> <fastdds/dds/subscriber/Subscriber.hpp>
     <fastdds/dds/subscriber/SampleInfo.hpp> <fastdds/dds/topic/Topic.hpp> <fastdds/dds/topic/TypeSupport.hpp>)
 
+# Clang writes the headers' modification times into a PCH unless told not to, and ccache can only reuse a PCH
+# (and the objects compiled with it) without them.
+function(_stap_pch_flags target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_compile_options(${target} PRIVATE "SHELL:-Xclang -fno-pch-timestamp")
+  endif()
+endfunction()
+
 # Adds precompiled headers to `target` (nothing when STAP_PCH is OFF).
 function(_stap_precompile target)
   if(STAP_PCH AND ARGN)
     target_precompile_headers(${target} PRIVATE ${ARGN})
+    _stap_pch_flags(${target})
   endif()
 endfunction()
 
@@ -66,4 +82,5 @@ function(_stap_precompile_test target first_test)
   else()
     target_precompile_headers(${target} REUSE_FROM ${first_test})
   endif()
+  _stap_pch_flags(${target})
 endfunction()

@@ -1,8 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <cmath>
+#include <cstdio>
 #include <future>
+#include <mutex>
+#include <optional>
+#include <vector>
 #include <thread>
 
 #include "stap_dds/service_client.hpp"
@@ -172,6 +177,124 @@ TEST(Service, BusyServerCanRejectInsteadOfQueueing) {
   EXPECT_EQ(rejected.status().code(), stap::msg::STATUS_FAILED_PRECONDITION);
   EXPECT_EQ(slow.get().status().code(), stap::msg::STATUS_OK);
   EXPECT_EQ(server.executed(), 1u);
+}
+
+// Refusals of the server's moment are not cached: the same header sent again once the server is free runs.
+TEST(Service, BusyRefusalIsNotCachedSoAResendLaterRuns) {
+  auto participant = make_participant(31);
+  ServiceOptions options;
+  options.reject_while_busy = true;
+  Server server(participant, "echo", echo, options);
+  Client slow_client(participant, "echo");
+  // A hand-made client, so that the very same header can be sent twice.
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<stap::msg::EchoReply> mine;
+  Publisher<RequestPubSub> requests(participant, request_topic_name("echo"), QosPreset::kServices);
+  Subscription<ReplyPubSub> replies(participant, reply_topic_name("echo"), QosPreset::kServices,
+                                    [&](const stap::msg::EchoReply& reply) {
+                                      if (reply.header().client_id() != "raw-client") return;
+                                      std::lock_guard<std::mutex> lock(mutex);
+                                      mine.push_back(reply);
+                                      arrived.notify_all();
+                                    });
+  // The n-th reply to the hand-made client (from 1), once it came.
+  const auto reply_number = [&](std::size_t n) -> std::optional<stap::msg::EchoReply> {
+    std::unique_lock<std::mutex> lock(mutex);
+    if (!arrived.wait_for(lock, 10s, [&] { return mine.size() >= n; })) return std::nullopt;
+    return mine[n - 1];
+  };
+  ASSERT_TRUE(requests.wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(replies.wait_for_publishers(1, 10s));
+  ASSERT_TRUE(slow_client.wait_for_server(10s));
+  auto slow = std::async(std::launch::async, [&] { return slow_client.call(text_request("slow", 0.8), {10s, 0ms}); });
+  std::this_thread::sleep_for(300ms);
+  auto request = text_request("later");
+  request.header().client_id("raw-client");
+  request.header().sequence_number(1);
+  ASSERT_TRUE(requests.publish(request));
+  const auto refused = reply_number(1);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status().code(), stap::msg::STATUS_FAILED_PRECONDITION) << refused->status().message();
+  EXPECT_EQ(slow.get().status().code(), stap::msg::STATUS_OK);
+  ASSERT_TRUE(requests.publish(request));  // the same header, now that the server is free
+  const auto served = reply_number(2);
+  ASSERT_TRUE(served);
+  EXPECT_EQ(served->status().code(), stap::msg::STATUS_OK) << served->status().message();
+  EXPECT_EQ(served->text(), "later");
+  EXPECT_EQ(server.executed(), 2u);
+}
+
+// The intake sees a request as it arrives, while another still runs, and may answer it without queueing it.
+TEST(Service, IntakeSeesQueuedRequestsAndMayAnswerThem) {
+  auto participant = make_participant(32);
+  std::mutex mutex;
+  std::vector<std::string> seen;
+  Server server(participant, "echo", echo, {}, [&](const stap::msg::EchoRequest& request) {
+    std::lock_guard<std::mutex> lock(mutex);
+    seen.push_back(request.text());
+    std::optional<stap::msg::EchoReply> answer;
+    if (request.text() == "known") {
+      answer.emplace();
+      answer->text("from the intake");
+    }
+    return answer;
+  });
+  Client slow_client(participant, "echo");
+  Client client(participant, "echo");
+  ASSERT_TRUE(client.wait_for_server(10s));
+  auto slow = std::async(std::launch::async, [&] { return slow_client.call(text_request("slow", 1.0), {10s, 0ms}); });
+  std::this_thread::sleep_for(300ms);
+  auto queued = std::async(std::launch::async, [&] { return client.call(text_request("queued"), {10s, 0ms}); });
+  std::this_thread::sleep_for(300ms);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(seen, (std::vector<std::string>{"slow", "queued"}));  // "queued" waits behind "slow", already seen
+  }
+  EXPECT_EQ(server.executed(), 0u);  // "slow" is still running
+  // A participant of its own: the reply gate waits for a reader of the requester's participant, and a new
+  // client in a participant whose readers are already matched could be answered before its own reader is.
+  Client third(make_participant(32, "third"), "echo");
+  const auto known = third.call(text_request("known"), {10s, 1s});  // answered while "slow" runs
+  EXPECT_EQ(known.status().code(), stap::msg::STATUS_OK);
+  EXPECT_EQ(known.text(), "from the intake");
+  EXPECT_EQ(known.header().client_id(), third.client_id());
+  EXPECT_EQ(slow.get().text(), "slow");
+  EXPECT_EQ(queued.get().text(), "queued");
+  EXPECT_EQ(server.executed(), 2u);
+}
+
+// A requester whose reply reader leaves while its request runs is reported (planner_server cancels then); one
+// that stays is not.
+TEST(Service, RequesterThatLeavesMidRequestIsReported) {
+  auto server_participant = make_participant(33, "server");
+  std::atomic<int> left{0};
+  Server server(server_participant, "echo", echo);
+  server.on_requester_left([&] { ++left; });
+  auto requester = make_participant(33, "requester");
+  Client staying(requester, "echo");
+  ASSERT_EQ(staying.call(text_request("stays", 0.3), {10s, 0ms}).text(), "stays");
+  EXPECT_EQ(left.load(), 0);
+
+  auto leaving = make_participant(33, "leaving");
+  Publisher<RequestPubSub> requests(leaving, request_topic_name("echo"), QosPreset::kServices);
+  auto replies = std::make_unique<Subscription<ReplyPubSub>>(leaving, reply_topic_name("echo"), QosPreset::kServices);
+  ASSERT_TRUE(requests.wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(replies->wait_for_publishers(1, 10s));
+  auto request = text_request("abandoned", 4.0);
+  request.header().client_id("leaving-client");
+  request.header().sequence_number(1);
+  ASSERT_TRUE(requests.publish(request));
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (!server.busy() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(server.busy());
+  replies.reset();  // the requester's only reply reader goes
+  const auto gone = std::chrono::steady_clock::now();
+  while (left.load() == 0 && std::chrono::steady_clock::now() < gone + 3s) std::this_thread::sleep_for(10ms);
+  std::printf("requester's departure reported after %.2f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - gone).count());
+  EXPECT_EQ(left.load(), 1);
+  EXPECT_TRUE(server.busy());  // reported while the request still ran
 }
 
 }  // namespace

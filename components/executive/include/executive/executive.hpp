@@ -79,8 +79,9 @@ struct ExecutiveConfig {
 /// versions run one at a time; up to queue_capacity wait per service, more get UNAVAILABLE. Bad
 /// requests (unknown task, method, preset or skill, wrong arity, objects not in the scene, budgets or
 /// timeouts out of range) get INVALID_ARGUMENT. With journal_dir set, every solve and solve_v2 request that
-/// starts is journalled (journal.hpp): after a restart on the same journal_dir, a resend (same header) of a
-/// request the previous run had not finished is answered aborted (UNAVAILABLE, SOLVE_STATUS_ABORTED), and of
+/// is accepted is journalled as it arrives, queued or not (journal.hpp): after a restart on the same journal_dir,
+/// a resend (same header) of a request the previous run had not finished (running or still queued) is answered
+/// aborted (UNAVAILABLE, SOLVE_STATUS_ABORTED), and of
 /// one it had finished, its reply (the last kJournalKeep).
 class Executive : public stap::dds::Component {
  public:

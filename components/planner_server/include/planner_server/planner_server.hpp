@@ -20,7 +20,8 @@ namespace planner_server {
 ///
 /// The skills run in-process (parameter skills: in_process, a SkillLibrary from library_directory) or in a
 /// skill_server (skills: skill_server, one skills/rollout call per batch). Plans run one at a time (queue of
-/// 16); cancel is served beside a running plan.
+/// 16); cancel is served beside a running plan. A plan whose requester leaves the graph (its process died) is
+/// cancelled as a cancel request would.
 class PlannerServer : public stap::dds::Component {
  public:
   explicit PlannerServer(stap::dds::ComponentOptions options);

@@ -122,10 +122,13 @@ class Component {
   ///  - otherwise (deactivated, cleaned up, finalized, or a failed configure/activate): STATUS_FAILED_PRECONDITION
   ///    "component 'NAME' is not active (state: inactive)" — the component was taken out of service.
   /// The decision is refuse_unless_active (component.cpp).
+  /// An intake (ServiceServer::Intake) sees only requests that arrive while the component is active; the
+  /// others go to the queue untouched, to be refused there.
   template <class RequestPubSubType, class ReplyPubSubType>
   std::unique_ptr<ServiceServer<RequestPubSubType, ReplyPubSubType>> create_service(
       const std::string& service,
-      typename ServiceServer<RequestPubSubType, ReplyPubSubType>::Handler handler, ServiceOptions options = {}) {
+      typename ServiceServer<RequestPubSubType, ReplyPubSubType>::Handler handler, ServiceOptions options = {},
+      typename ServiceServer<RequestPubSubType, ReplyPubSubType>::Intake intake = {}) {
     using Request = typename RequestPubSubType::type;
     using Reply = typename ReplyPubSubType::type;
     register_service_name(service);
@@ -134,8 +137,15 @@ class Component {
       ++requests_served_;
       return handler(request);
     };
-    return std::make_unique<ServiceServer<RequestPubSubType, ReplyPubSubType>>(participant_, service,
-                                                                               std::move(guarded), options);
+    typename ServiceServer<RequestPubSubType, ReplyPubSubType>::Intake guarded_intake;
+    if (intake) {
+      guarded_intake = [this, intake = std::move(intake)](const Request& request) -> std::optional<Reply> {
+        if (state() != stap::msg::LIFECYCLE_ACTIVE) return std::nullopt;
+        return intake(request);
+      };
+    }
+    return std::make_unique<ServiceServer<RequestPubSubType, ReplyPubSubType>>(
+        participant_, service, std::move(guarded), options, std::move(guarded_intake));
   }
 
   void log(const std::string& message) const;

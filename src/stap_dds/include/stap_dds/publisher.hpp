@@ -34,16 +34,26 @@ class MatchCounter : public eprosima::fastdds::dds::DataWriterListener {
     if (status.current_count_change < 0) readers_.erase(reader);
     changed_.notify_all();
     if (status.current_count_change > 0 && on_reader_matched_) on_reader_matched_(reader);
+    if (status.current_count_change < 0 && on_participant_left_ && !has_reader_in_locked(reader.guidPrefix)) {
+      on_participant_left_(reader.guidPrefix);
+    }
   }
   /// Called (on a DDS thread, with the counter locked: keep it short) for every newly matched reader.
   void on_reader_matched(std::function<void(const Guid&)> callback) {
     std::lock_guard<std::mutex> lock(mutex_);
     on_reader_matched_ = std::move(callback);
   }
+  /// Called (on a DDS thread, with the counter locked: keep it short) when the last matched reader of a
+  /// participant left: its application deleted it, or the participant's discovery lease ran out (a dead process).
+  void on_participant_left(std::function<void(const GuidPrefix&)> callback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_participant_left_ = std::move(callback);
+  }
   int matched() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return matched_;
   }
+
   bool wait_for(int count, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
     return changed_.wait_for(lock, timeout, [&] { return matched_ >= count; });
@@ -69,11 +79,19 @@ class MatchCounter : public eprosima::fastdds::dds::DataWriterListener {
   }
 
  private:
+  bool has_reader_in_locked(const GuidPrefix& participant) const {
+    for (const Guid& reader : readers_) {
+      if (reader.guidPrefix == participant) return true;
+    }
+    return false;
+  }
+
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   int matched_ = 0;
   std::set<Guid> readers_;
   std::function<void(const Guid&)> on_reader_matched_;
+  std::function<void(const GuidPrefix&)> on_participant_left_;
 };
 
 /// A typed writer on one topic. `PubSubType` is a fastddsgen TopicDataType (its `type` is the message).

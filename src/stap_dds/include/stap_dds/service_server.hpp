@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -25,9 +26,11 @@ namespace stap::dds {
 
 /// How a server treats requests that arrive while it is executing one.
 struct ServiceOptions {
-  /// Requests that may wait for the one executing; more are answered UNAVAILABLE.
+  /// Requests that may wait for the one executing; more are answered UNAVAILABLE (not cached: a resend once
+  /// the queue has room is queued).
   std::size_t queue_capacity = 16;
-  /// Answer FAILED_PRECONDITION ("busy") instead of queueing (e.g. a simulator that runs one primitive at a time).
+  /// Answer FAILED_PRECONDITION ("busy") instead of queueing (e.g. a simulator that runs one primitive at a
+  /// time); not cached either.
   bool reject_while_busy = false;
   /// Answered requests whose replies are kept, so that a resend is answered again instead of executed twice.
   std::size_t cached_replies = 32;
@@ -42,7 +45,12 @@ struct ServiceOptions {
 /// the status it set (default OK); an exception becomes the status `status_from_current_exception` gives, and
 /// the server keeps serving. A resend of a request that is in flight is ignored (its reply will come); a resend
 /// of one already answered gets the cached reply, unless the handler threw a ServiceError with
-/// ReplyCaching::kNotCached (Component's refusal while not active): then the resend is executed. Replies leave
+/// ReplyCaching::kNotCached (Component's refusal while not active): then the resend is executed. Refusals of
+/// the server's moment (busy, queue full) are not cached either. An optional intake sees every new request
+/// before it is queued (the executive journals it there, so a queued request survives a crash) and may answer
+/// it at once instead. When the requester of the executing request leaves the graph (its process died, or it
+/// deleted its reply reader), the callback given to on_requester_left runs, so that a long handler can stop
+/// working for nobody (planner_server cancels its plan). Replies leave
 /// through a ReplyGate on a sender thread of their own: a reply waits until the requester's reply reader can
 /// receive it, so a client sends each request once, whatever its DDS vendor.
 template <class RequestPubSubType, class ReplyPubSubType>
@@ -51,22 +59,29 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   using Request = typename RequestPubSubType::type;
   using Reply = typename ReplyPubSubType::type;
   using Handler = std::function<Reply(const Request&)>;
+  /// Called on the reader's thread for each request that is neither a resend nor refused, before it is queued.
+  /// A reply it returns is sent at once (with the request's header, not cached) and the request is not queued;
+  /// an exception becomes that reply's status.
+  using Intake = std::function<std::optional<Reply>(const Request&)>;
 
   /// @throws DdsError when the topics, reader or writer cannot be created.
   ServiceServer(std::shared_ptr<Participant> participant, const std::string& service, Handler handler,
-                ServiceOptions options = {})
+                ServiceOptions options = {}, Intake intake = {})
       : participant_(participant),
         service_(service),
         handler_(std::move(handler)),
+        intake_(std::move(intake)),
         options_(options),
         replies_(participant, reply_topic_name(service), QosPreset::kServices),
         gate_(replies_.matches(), replies_.writer(), [this] { return replies_.publish(Reply()); }, options.gate) {
     auto* topic = participant_->template topic<RequestPubSubType>(request_topic_name(service));
+    replies_.matches().on_participant_left([this](const GuidPrefix& participant) { requester_left(participant); });
     worker_ = std::thread([this] { serve(); });
     sender_ = std::thread([this] { send_replies(); });
     reader_ = participant_->subscriber()->create_datareader(topic, reader_qos(QosPreset::kServices), this,
                                                             eprosima::fastdds::dds::StatusMask::data_available());
     if (reader_ == nullptr) {
+      replies_.matches().on_participant_left({});
       stop_worker();
       throw DdsError("could not create the request reader of service '" + service + "'");
     }
@@ -76,6 +91,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
     // Stop intake first so no listener call races the shutdown of the worker.
     reader_->set_listener(nullptr);
     participant_->subscriber()->delete_datareader(reader_);
+    replies_.matches().on_participant_left({});
     stop_worker();
   }
   ServiceServer(const ServiceServer&) = delete;
@@ -89,6 +105,14 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
     return executing_ || !queue_.empty();
   }
   const ReplyGate& gate() const { return gate_; }
+
+  /// `callback` runs (on a DDS thread, with locks held: keep it short, e.g. set a cancel flag) when the
+  /// requester of the request being executed leaves the graph: the last reply reader of its participant
+  /// unmatched. Requests still queued are executed as usual.
+  void on_requester_left(std::function<void()> callback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    requester_left_ = std::move(callback);
+  }
 
  private:
   using Key = std::pair<std::string, uint64_t>;
@@ -119,6 +143,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
     }
     if (in_flight_.count(key)) return;
     if (options_.reject_while_busy && (executing_ || !queue_.empty())) {
+      // Not cached (nor below): they describe this moment, and a resend later must be served.
       answer_now(key, requester, lock, make_status(stap::msg::STATUS_FAILED_PRECONDITION,
                                         "'" + service_ + "' is busy executing another request; retry when it is done"));
       return;
@@ -129,21 +154,43 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
                                             " requests waiting; retry later"));
       return;
     }
-    in_flight_.insert(key);
+    in_flight_.insert(key);  // a resend that arrives while the intake runs is ignored
+    if (intake_) {
+      lock.unlock();
+      std::optional<Reply> answer;
+      try {
+        answer = intake_(*request);
+      } catch (...) {
+        answer = Reply();
+        answer->status(status_from_current_exception());
+      }
+      lock.lock();
+      if (answer) {
+        in_flight_.erase(key);
+        lock.unlock();
+        answer->header(request->header());
+        send(requester, std::move(*answer));
+        return;
+      }
+    }
     queue_.push_back(Pending{std::move(request), requester});
     wake_.notify_one();
   }
 
-  // Answers without executing (busy, queue full); the answer is cached so a resend gets the same one.
+  // Answers without executing (busy, queue full), not cached.
   void answer_now(const Key& key, const GuidPrefix& requester, std::unique_lock<std::mutex>& lock,
                   const stap::msg::ReplyStatus& status) {
     Reply reply;
     reply.header().client_id(key.first);
     reply.header().sequence_number(key.second);
     reply.status(status);
-    remember(key, reply);
     lock.unlock();
     send(requester, std::move(reply));
+  }
+
+  void requester_left(const GuidPrefix& participant) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (executing_ && executing_requester_ == participant && requester_left_) requester_left_();
   }
 
   void remember(const Key& key, const Reply& reply) {
@@ -165,6 +212,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
         pending = std::move(queue_.front());
         queue_.pop_front();
         executing_ = true;
+        executing_requester_ = pending.requester;
       }
       const Request* request = pending.request.get();
       Reply reply;
@@ -233,6 +281,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   std::shared_ptr<Participant> participant_;
   std::string service_;
   Handler handler_;
+  Intake intake_;
   ServiceOptions options_;
   Publisher<ReplyPubSubType> replies_;
   ReplyGate gate_;
@@ -245,6 +294,8 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   std::map<Key, Reply> answered_;
   std::deque<Key> answer_order_;
   bool executing_ = false;
+  GuidPrefix executing_requester_;
+  std::function<void()> requester_left_;
   bool stopping_ = false;
   std::atomic<uint64_t> executed_{0};
   std::thread worker_;
