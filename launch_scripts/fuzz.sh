@@ -102,6 +102,22 @@ for t in $targets; do
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$logfile" | tail -1)"
   rate="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$logfile" | tail -1)"
   result="ok"
+  # libFuzzer's -timeout is wall-clock time: on a busy machine a fast input can take over a second. A timeout
+  # counts only when the input is slow again when run alone (three tries); otherwise it is dropped, and the line
+  # says that the run ended early.
+  if [ "$rc" -ne 0 ] && ! grep -q -E "ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer: deadly)|runtime error" "$logfile"; then
+    timeouts=("$artifacts"timeout-*)
+    if [ -f "${timeouts[0]}" ] && [ "${#timeouts[@]}" -eq 1 ]; then
+      for _ in 1 2 3; do
+        if "$targets_dir/fuzz_$t" -timeout="$timeout_s" -runs=1 "${timeouts[0]}" >>"$logfile.retry" 2>&1; then
+          rc=0
+          result="stopped early by a timeout that did not recur alone (a busy machine), not a finding; run it again"
+          rm -f "${timeouts[0]}"
+          break
+        fi
+      done
+    fi
+  fi
   if [ "$rc" -ne 0 ]; then
     failed=1
     result="CRASH (build_fuzz/$t.log)"

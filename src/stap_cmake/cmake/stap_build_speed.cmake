@@ -4,10 +4,11 @@
 #                      install) of unchanged sources takes the cache's answers.
 #   STAP_PCH (OFF)     precompiled headers: stap_add_library(... PCH <header>...) for a library's heavy
 #                      third-party headers, and one shared precompiled header per package for its tests
-#                      (gtest, gmock and the PCH list given to stap_add_gtests). Off by default: measured on
-#                      the 2-core machine, a single test TU compiled 30 % faster with it, but a whole clean build
-#                      took more CPU (GCC's .gch files are 120-190 MB and every TU loads one), and ccache misses
-#                      every TU that uses a rebuilt .gch after `rm -rf build`.
+#                      (gtest, gmock and the PCH list given to stap_add_gtests). Off by default. With GCC a
+#                      whole clean build took more CPU (its .gch files are 120-190 MB and every TU loads one);
+#                      with clang (CC=clang CXX=clang++) a build from nothing took 9 min 19 s instead of GCC's
+#                      15 min 18 s, but a clang PCH names its own absolute path, so ccache entries cannot be
+#                      shared between clones at different paths (CI's clean clone would rebuild everything).
 #   STAP_LLD (ON)      link with lld when it is installed (several times faster than ld.bfd on the tests).
 
 include_guard(GLOBAL)
