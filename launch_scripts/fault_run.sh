@@ -11,7 +11,7 @@
 # solve starts once the supervisor has it back. Each solve is classified: served (a result), starting
 # (STATUS_UNAVAILABLE "component 'NAME' is starting": a restarted component, the executive itself or one it
 # called, answered before it was active), unavailable (another STATUS_UNAVAILABLE), error (another status) or
-# unanswered (no answer within 120 s). Writes DIR/faults.csv
+# unanswered (no answer within 60 s). Writes DIR/faults.csv
 # (solve,seed,killed,outcome,seconds,message) and prints the totals; exit status 1 when a request was unanswered
 # or answered with another error, and then the components' logs are copied into DIR too. Defaults: 10 solves,
 # 2 kills, DIR a temporary directory.
@@ -57,7 +57,7 @@ declare -A totals=([served]=0 [unavailable]=0 [starting]=0 [error]=0 [unanswered
 for ((i = 0; i < solves; i++)); do
   killed=""
   start=$(date +%s.%N)
-  timeout 120 stapctl solve hook_reach_1 --seed "$i" >"$work/solve.out" 2>"$work/solve.err" &
+  timeout 60 stapctl solve hook_reach_1 --seed "$i" >"$work/solve.out" 2>"$work/solve.err" &
   solve=$!
   if [ -n "${kill_at[$i]+x}" ]; then
     which=$((RANDOM % 3))

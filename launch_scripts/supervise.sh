@@ -9,12 +9,15 @@
 # exits 0 too. SIGTERM to the supervisor (and SIGINT, unless the shell that started it in the background made
 # it ignore SIGINT, as non-interactive shells do) goes to the process, which is not restarted then; the
 # supervisor exits with its status. Every start gets STAP_RESTARTS=N (0 first), which the component reports in its
-# heartbeat (stapctl list, RESTARTS). --max-restarts N gives up after N restarts (default: never).
+# heartbeat (stapctl list, RESTARTS). --max-restarts N gives up after N restarts (default: never). Unless
+# STAP_DDS_PROFILE or STAP_DDS_PROFILES_FILE names a profile, the process runs on stap_loopback_restartable
+# (config/dds/loopback.xml: the default profile without shared memory, whose ports Fast DDS 2.9.1 does not
+# always recover after a crash).
 # Lines "[supervise.sh] ..." on stderr say what happened (exit status or signal, run time, next start).
 set -euo pipefail
 
 usage() {
-  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
   exit "${1:-0}"
 }
 say() { printf '[supervise.sh] %s\n' "$*" >&2; }
@@ -47,6 +50,9 @@ forward() {  # the supervisor's SIGINT/SIGTERM: stop the process for good
 trap 'forward INT' INT
 trap 'forward TERM' TERM
 
+# A crashed process must come back able to hear its peers (see loopback.xml); clients keep their profile and
+# reach it over UDP.
+[ -n "${STAP_DDS_PROFILE-}${STAP_DDS_PROFILES_FILE-}" ] || export STAP_DDS_PROFILE=stap_loopback_restartable
 restarts=0
 delay="$backoff"
 name="$(basename "$1")"

@@ -49,4 +49,29 @@
       <useBuiltinTransports>false</useBuiltinTransports>
     </rtps>
   </participant>
+  <!-- The same without shared memory, for processes a supervisor restarts after a crash (launch_scripts/supervise.sh
+       chooses it when no profile is named). Fast DDS 2.9.1's shared-memory port outlives a SIGKILLed owner, and a
+       restart that gets the same participant id reopens it; the fixes that detect a dead owner left mid-message
+       came in later 2.9.x releases, so with 2.9.1 the new process can stay deaf to writers that still use the old
+       port, and a call then waits for its whole timeout. UDP on 127.0.0.1 has no state that outlives a process. -->
+  <participant profile_name="stap_loopback_restartable">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>3</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+      <userTransports>
+        <transport_id>stap_udp_loopback</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
 </profiles>

@@ -11,7 +11,13 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*"; exit 1; }
 
-"$root/launch_scripts/fault_run.sh" --solves 10 --kills 2 --out "$work" || { cat "$work/faults.csv"; fail "a request was lost"; }
+# A lost request leaves the components' logs in $work: their ends go to the test's output, where CI keeps them.
+lost() {
+  cat "$work/faults.csv"
+  for f in "$work"/*.log; do [ -e "$f" ] && { echo "--- last lines of $(basename "$f")"; tail -n 40 "$f"; }; done
+  fail "a request was lost"
+}
+"$root/launch_scripts/fault_run.sh" --solves 10 --kills 2 --out "$work" || lost
 csv="$work/faults.csv"
 [ "$(tail -n +2 "$csv" | wc -l)" -eq 10 ] || { cat "$csv"; fail "not 10 solves"; }
 [ "$(tail -n +2 "$csv" | awk -F, '$3 != ""' | wc -l)" -eq 2 ] || { cat "$csv"; fail "not 2 kills"; }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # launch_scripts/supervise.sh: a supervised sim_server killed with SIGKILL comes back after the back-off and
 # `stapctl list` shows RESTARTS 1, then 2 (the back-off doubled); the restarted one serves calls; SIGTERM to the
-# supervisor shuts the component down cleanly and for good.
+# supervisor shuts the component down cleanly and for good. Supervised, it maps no shared memory (the
+# restartable profile), unless the user named a profile.
 #   test_supervisor.sh ROOT
 set -euo pipefail
 root="$1"
@@ -42,6 +43,11 @@ for round in 1 2; do
   [ "$(echo "$line" | awk '{print $4}')" != "$pid" ] || fail "the same pid after the restart"
   echo "kill $round: back in $((SECONDS - killed)) s; $(grep "restart $round in" "$work/sim.log")"
 done
+# Supervised, it runs without shared memory (stap_loopback_restartable): no Fast DDS segment is mapped.
+pid="$(echo "$line" | awk '{print $4}')"
+! grep -q "/dev/shm/fastrtps" "/proc/$pid/maps" || fail "the supervised sim_server maps Fast DDS shared memory"
+[ "$(STAP_DDS_PROFILE=stap_loopback "$root/launch_scripts/supervise.sh" -- sh -c 'echo "$STAP_DDS_PROFILE"')" = \
+  stap_loopback ] || fail "supervise.sh replaced a profile the user named"
 grep -q "restart 2 in 1 s" "$work/sim.log" || { cat "$work/sim.log"; fail "the back-off did not double"; }
 stapctl call sim/reset "{task: hook_reach_1}" >"$work/state.yaml" 2>&1 || { head -5 "$work/state.yaml"; fail "the restarted sim_server does not serve"; }
 echo "$line"
