@@ -50,7 +50,9 @@ void draw_chart(const std::string& path, const std::string& title, const std::ve
   const int group_width = std::max(90, 14 * static_cast<int>(methods.size()) + 30);
   const int left = 60, top = 50, plot_height = 300, bottom = 120;
   const int width = left + group_width * static_cast<int>(std::max<std::size_t>(tasks.size(), 1)) + 30;
-  cv::Mat img(top + plot_height + bottom, std::max(width, 520), CV_8UC3, kWhite);
+  // Wide enough for the title too: with few tasks the plot alone is narrower than it.
+  const int canvas_width = std::max({width, 520, left + text_width(title, 0.6) + 20});
+  cv::Mat img(top + plot_height + bottom, canvas_width, CV_8UC3, kWhite);
   put(img, title, {left, 28}, 0.6);
   auto y_of = [&](double v) { return top + plot_height - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * plot_height)); };
   for (int i = 0; i <= 4; ++i) {
