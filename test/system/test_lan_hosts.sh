@@ -37,7 +37,9 @@ declare -A host_pid
 on() { local h=$1; shift; nsenter -t "${host_pid[$h]}" -n "$@"; }
 start() {  # HOST LOG CMD...
   local h=$1 log=$2; shift 2
-  on "$h" "$@" > "$out/$log" 2>&1 &
+  # nsenter itself in the background (not the function `on`): it execs CMD, so $! is the component and the
+  # cleanup's signals reach it (through a function, $! was a subshell and the component outlived the test).
+  nsenter -t "${host_pid[$h]}" -n "$@" > "$out/$log" 2>&1 &
   pids+=($!)
 }
 # The plan and its execution, every action and Q, without the times.
