@@ -252,9 +252,7 @@ TEST(Service, IntakeSeesQueuedRequestsAndMayAnswerThem) {
     EXPECT_EQ(seen, (std::vector<std::string>{"slow", "queued"}));  // "queued" waits behind "slow", already seen
   }
   EXPECT_EQ(server.executed(), 0u);  // "slow" is still running
-  // A participant of its own: a new client of the server's own participant, created while the server is busy,
-  // once got no reply within 10 s even with resends (a clean-clone CI run, 2026-12-25); not understood yet.
-  Client third(make_participant(32, "third"), "echo");
+  Client third(participant, "echo");
   const auto known = third.call(text_request("known"), {10s, 1s});  // answered while "slow" runs
   EXPECT_EQ(known.status().code(), stap::msg::STATUS_OK);
   EXPECT_EQ(known.text(), "from the intake");
