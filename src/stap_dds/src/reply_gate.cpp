@@ -37,18 +37,12 @@ void ReplyGate::request_primer(const Guid& reader) {
   changed_.notify_all();
 }
 
-bool ReplyGate::open_for(const GuidPrefix& requester, const std::optional<Guid>& reply_reader) {
+bool ReplyGate::open_for(const GuidPrefix& requester) {
   if (!options_.enabled) return true;
-  // A named reader is waited for itself: another client of the same participant may be matched long before it.
-  const bool named = reply_reader && reply_reader->guidPrefix == requester;
   std::optional<Guid> reader;
   const auto match_deadline = std::chrono::steady_clock::now() + options_.match_timeout;
   while (!reader && !stopped() && std::chrono::steady_clock::now() < match_deadline) {
-    if (named) {
-      if (matches_.wait_for_reader(*reply_reader, std::chrono::milliseconds(20))) reader = *reply_reader;
-    } else {
-      reader = matches_.wait_for_reader_in(requester, std::chrono::milliseconds(20));
-    }
+    reader = matches_.wait_for_reader_in(requester, std::chrono::milliseconds(20));
   }
   if (!reader) {
     ++timeouts_;

@@ -252,7 +252,9 @@ TEST(Service, IntakeSeesQueuedRequestsAndMayAnswerThem) {
     EXPECT_EQ(seen, (std::vector<std::string>{"slow", "queued"}));  // "queued" waits behind "slow", already seen
   }
   EXPECT_EQ(server.executed(), 0u);  // "slow" is still running
-  Client third(participant, "echo");
+  // A participant of its own: the reply gate waits for a reader of the requester's participant, and a new
+  // client in a participant whose readers are already matched could be answered before its own reader is.
+  Client third(make_participant(32, "third"), "echo");
   const auto known = third.call(text_request("known"), {10s, 1s});  // answered while "slow" runs
   EXPECT_EQ(known.status().code(), stap::msg::STATUS_OK);
   EXPECT_EQ(known.text(), "from the intake");
@@ -260,70 +262,6 @@ TEST(Service, IntakeSeesQueuedRequestsAndMayAnswerThem) {
   EXPECT_EQ(slow.get().text(), "slow");
   EXPECT_EQ(queued.get().text(), "queued");
   EXPECT_EQ(server.executed(), 2u);
-}
-
-// A client id names the client's reply reader; ids of another form (another vendor's clients) name none.
-TEST(ClientId, NamesTheReplyReaderAndParsesBack) {
-  auto participant = make_participant(34);
-  Client first(participant, "echo");
-  Client second(participant, "echo");
-  const auto reader = reply_reader_of_client_id(first.client_id());
-  ASSERT_TRUE(reader.has_value()) << first.client_id();
-  EXPECT_EQ(first.client_id().rfind(participant->guid_prefix(), 0), 0u) << first.client_id();
-  EXPECT_NE(first.client_id(), second.client_id());
-  EXPECT_EQ(make_client_id(*participant, *reader), first.client_id());
-  for (const std::string foreign : {"", "cyclone-client-7", "0102.r03", "0102030405060708090a0b0c.1",
-                                    "0102030405060708090a0b0c.rzz000000", "0102030405060708090a0b0c.r0000000"}) {
-    EXPECT_FALSE(reply_reader_of_client_id(foreign).has_value()) << foreign;
-  }
-}
-
-// A new client in a participant whose other client is already matched and served: its first reply waits for its
-// own reply reader, not just any reader of the participant, so it arrives without a resend. The intake answers as
-// the request arrives, which can be before the server has matched the new client's reader.
-TEST(Service, NewClientBesideAMatchedOneGetsItsFirstReplyWithoutResend) {
-  auto server_participant = make_participant(34, "server");
-  Server server(server_participant, "echo", echo, {}, [](const stap::msg::EchoRequest& request) {
-    std::optional<stap::msg::EchoReply> answer;
-    if (request.text() != "first") {
-      answer.emplace();
-      answer->text(request.text());
-    }
-    return answer;
-  });
-  auto clients = make_participant(34, "clients");
-  Client matched(clients, "echo");
-  ASSERT_EQ(matched.call(text_request("first"), {10s, 0ms}).text(), "first");
-  for (int i = 0; i < 5; ++i) {
-    Client fresh(clients, "echo");
-    const auto reply = fresh.call(text_request("fresh " + std::to_string(i)), {5s, 0ms});  // no resend
-    EXPECT_EQ(reply.status().code(), stap::msg::STATUS_OK) << reply.status().message();
-    EXPECT_EQ(reply.text(), "fresh " + std::to_string(i));
-  }
-  EXPECT_EQ(server.executed(), 1u);  // the others were answered by the intake
-}
-
-// The gate waits for the very reader a client id names; without a name, any reader of the participant will do.
-TEST(ReplyGate, WaitsForTheNamedReaderNotAnyOfItsParticipant) {
-  auto server_participant = make_participant(35, "server");
-  Publisher<ReplyPubSub> replies(server_participant, reply_topic_name("echo"), QosPreset::kServices);
-  ReplyGateOptions options;
-  options.match_timeout = 300ms;
-  ReplyGate gate(replies.matches(), replies.writer(), [&] { return replies.publish(stap::msg::EchoReply()); },
-                 options);
-  auto clients = make_participant(35, "clients");
-  Client client(clients, "echo");
-  ASSERT_TRUE(replies.matches().wait_for(1, 10s));
-  const auto reader = reply_reader_of_client_id(client.client_id());
-  ASSERT_TRUE(reader.has_value());
-  EXPECT_TRUE(gate.open_for(reader->guidPrefix));
-  EXPECT_TRUE(gate.open_for(reader->guidPrefix, reader));
-  auto other = *reader;  // a reader of the same participant that is not (yet) matched
-  other.entityId.value[2] ^= 0x40;
-  const auto start = std::chrono::steady_clock::now();
-  EXPECT_FALSE(gate.open_for(reader->guidPrefix, other));
-  EXPECT_GE(std::chrono::steady_clock::now() - start, 300ms);
-  EXPECT_EQ(gate.timeouts(), 1u);
 }
 
 // A requester whose reply reader leaves while its request runs is reported (planner_server cancels then); one

@@ -62,11 +62,6 @@ class MatchCounter : public eprosima::fastdds::dds::DataWriterListener {
     std::lock_guard<std::mutex> lock(mutex_);
     return readers_;
   }
-  /// Waits until reader `reader` is matched. @returns false on timeout.
-  bool wait_for_reader(const Guid& reader, std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return readers_.count(reader) > 0; });
-  }
   /// Waits until a reader of participant `participant` is matched. @returns its GUID, or nothing on timeout.
   std::optional<Guid> wait_for_reader_in(const GuidPrefix& participant, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);

@@ -30,18 +30,20 @@ struct ReplyGateOptions {
   std::chrono::milliseconds ack_timeout{200};
 };
 
-/// Holds a service's reply back until the requester's reply reader can receive it, so that a client of any DDS vendor
-/// that sends one request right after discovery gets its reply without resending. Two things can lose such a reply: the
-/// server's writer may not have matched the requester's reader yet (the reply goes to nobody), and a volatile reader of
-/// Cyclone DDS takes the first HEARTBEAT it gets from a writer as its starting point and drops every sequence number up
-/// to that heartbeat's last one, including a reply that arrived just before. So the gate waits until a reader of the
-/// requester's participant (the GUID prefix of the request's writer) is matched and has been primed: for every newly
-/// matched reader, a thread of the gate writes a primer sample (a reply with an empty header, which every client
-/// ignores) and waits until the matched readers acknowledge it. An acknowledgement proves the reader has processed a
-/// heartbeat, so a reply written later has a later sequence number and is delivered. Correlation stays in the payload
-/// (DESIGN §4); the GUID prefix, or the reader a client id names, only says which reader to wait for. A reader is
-/// primed once, usually while its client is still discovering the rest of the service, so only a client's first call
-/// can wait (about one heartbeat period, 100 ms).
+/// Holds a service's reply back until the requester's reply reader can receive it, so that a client of any
+/// DDS vendor that sends one request right after discovery gets its reply without resending.
+///
+/// Two things can lose such a reply: the server's writer may not have matched the requester's reader yet
+/// (the reply goes to nobody), and a volatile reader of Cyclone DDS takes the first HEARTBEAT it gets from a
+/// writer as its starting point and drops every sequence number up to that heartbeat's last one, including a
+/// reply that arrived just before. So the gate waits until a reader of the requester's participant (the GUID
+/// prefix of the request's writer) is matched and has been primed: for every newly matched reader, a thread of
+/// the gate writes a primer sample (a reply with an empty header, which every client ignores) and waits until
+/// the matched readers acknowledge it. An acknowledgement proves the reader has processed a heartbeat, so a
+/// reply written later has a later sequence number and is delivered. Correlation stays in the payload
+/// (DESIGN §4); the GUID prefix only says which reader to wait for. A reader is primed once, usually while its
+/// client is still discovering the rest of the service, so only a client's first call can wait (about one
+/// heartbeat period, 100 ms).
 class ReplyGate {
  public:
   using Guid = MatchCounter::Guid;
@@ -54,10 +56,9 @@ class ReplyGate {
   ReplyGate(const ReplyGate&) = delete;
   ReplyGate& operator=(const ReplyGate&) = delete;
 
-  /// Blocks until a reply to a requester of participant `requester` can be delivered: to `reply_reader` when the
-  /// request named it (a client id of make_client_id, in that participant), else to any reader of the participant.
+  /// Blocks until a reply to a requester of participant `requester` can be delivered.
   /// @returns false when a bound elapsed first (the caller writes the reply anyway).
-  bool open_for(const GuidPrefix& requester, const std::optional<Guid>& reply_reader = std::nullopt);
+  bool open_for(const GuidPrefix& requester);
   /// Lets every waiting open_for return at once (the server is shutting down).
   void stop();
 

@@ -15,7 +15,6 @@
 #include <optional>
 #include <string>
 
-#include "stap_dds/client_id.hpp"
 #include "stap_dds/names.hpp"
 #include "stap_dds/publisher.hpp"
 #include "stap_dds/server_watch.hpp"
@@ -31,6 +30,7 @@ struct CallOptions {
   std::chrono::milliseconds resend_period{1000};
 };
 
+std::string make_client_id(const Participant& participant);
 
 /// Calls a ServiceServer. Thread-safe: several threads may call at once; each gets its own reply, and replies
 /// meant for other clients of the same service are ignored.
@@ -44,6 +44,7 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
   ServiceClient(std::shared_ptr<Participant> participant, const std::string& service)
       : participant_(participant),
         service_(service),
+        client_id_(make_client_id(*participant)),
         requests_(participant, request_topic_name(service), QosPreset::kServices),
         servers_(participant->lost_servers(), service) {
     namespace fdds = eprosima::fastdds::dds;
@@ -52,7 +53,6 @@ class ServiceClient : private eprosima::fastdds::dds::DataReaderListener {
         topic, reader_qos(QosPreset::kServices), this,
         fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     if (reader_ == nullptr) throw DdsError("could not create the reply reader of service '" + service + "'");
-    client_id_ = make_client_id(*participant_, reader_->guid());
   }
   ~ServiceClient() override {
     reader_->set_listener(nullptr);

@@ -17,7 +17,6 @@
 #include <thread>
 #include <utility>
 
-#include "stap_dds/client_id.hpp"
 #include "stap_dds/names.hpp"
 #include "stap_dds/publisher.hpp"
 #include "stap_dds/reply_gate.hpp"
@@ -258,7 +257,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
         next = std::move(outgoing_.front());
         outgoing_.pop_front();
       }
-      gate_.open_for(next.first, reply_reader_of_client_id(next.second.header().client_id()));
+      gate_.open_for(next.first);
       replies_.publish(next.second);
     }
   }
