@@ -16,6 +16,11 @@
   file. The addresses below are those of the three-namespace test (test/system/test_lan_hosts.sh).
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- As in loopback.xml: no intraprocess shortcut (Fast DDS 2.9.1 can leave a reader of the writer's own process
+       without data). -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <transport_descriptors>
     <transport_descriptor>
       <transport_id>stap_udp_lan</transport_id>

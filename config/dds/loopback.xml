@@ -6,6 +6,13 @@
   DDS vendors (which cannot use Fast DDS's shared memory) can still talk to the graph on this host.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Participants of one process (the container's components, a test's clients) talk through shared memory too.
+       Fast DDS 2.9.1's intraprocess shortcut can leave a reader that matched a writer of its own process while the
+       process was busy without any data from it, resends included (a reply reader of a new client got nothing for
+       10 s in about 4 runs of 10 under load; none of 8 with the shortcut off, test_service). -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <transport_descriptors>
     <transport_descriptor>
       <transport_id>stap_shm</transport_id>

@@ -7,6 +7,11 @@
     STAP_DDS_PROFILES_FILE=config/dds/shm_only.xml STAP_DDS_PROFILE=stap_shm_only
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- As in loopback.xml: no intraprocess shortcut (Fast DDS 2.9.1 can leave a reader of the writer's own process
+       without data). -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <transport_descriptors>
     <transport_descriptor>
       <transport_id>stap_shm_only</transport_id>

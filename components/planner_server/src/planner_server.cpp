@@ -65,6 +65,7 @@ stap::dds::TransitionResult PlannerServer::on_cleanup() {
 
 msg::PlanReply PlannerServer::plan(const msg::PlanRequest& request) {
   const CancellableRun::Scope running(run_);
+  if (plan_->executing_requester_left()) run_.cancel_all();  // it left before this scope cleared the flag
   return service_->plan(request, run_.flag(), [&](const stap::planning::PlanProgress& p) {
     progress_->publish(to_message(p, request.header()));
   });

@@ -264,6 +264,52 @@ TEST(Service, IntakeSeesQueuedRequestsAndMayAnswerThem) {
   EXPECT_EQ(server.executed(), 2u);
 }
 
+// A requester made of a bare request writer and reply reader, so that the test can delete its reply reader
+// alone, as a dying process's would go.
+struct BareRequester {
+  BareRequester(std::shared_ptr<Participant> participant, const std::string& client_id)
+      : client_id(client_id),
+        requests(participant, request_topic_name("echo"), QosPreset::kServices),
+        replies(std::make_unique<Subscription<ReplyPubSub>>(
+            participant, reply_topic_name("echo"), QosPreset::kServices, [this](const stap::msg::EchoReply& reply) {
+              if (reply.header().client_id() == this->client_id && reply.text() == "ping") pinged = true;
+            })) {}
+  bool send(const std::string& text, double delay, bool resend = false) {
+    auto request = text_request(text, delay);
+    request.header().client_id(client_id);
+    if (!resend) ++sequence_number;
+    request.header().sequence_number(sequence_number);
+    return requests.publish(request);
+  }
+  // A first exchange: its reply proves that the server's reply writer has matched this reader too (matching
+  // is not symmetric in time), so the reader's departure later is one the server can see. The ping is resent
+  // each second, as a client would: a sample written before the server's reader matched the writer can be lost.
+  bool exchange_once() {
+    if (!requests.wait_for_subscribers(1, 10s) || !replies->wait_for_publishers(1, 10s)) return false;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    for (bool resend = false; std::chrono::steady_clock::now() < deadline; resend = true) {
+      if (!send("ping", 0, resend)) return false;
+      for (int i = 0; i < 100 && !pinged; ++i) std::this_thread::sleep_for(10ms);
+      if (pinged) return true;
+    }
+    return false;
+  }
+  std::string client_id;
+  uint64_t sequence_number = 0;
+  std::atomic<bool> pinged{false};
+  Publisher<RequestPubSub> requests;
+  std::unique_ptr<Subscription<ReplyPubSub>> replies;
+};
+
+// Waits up to 3 s for `count` reports; @returns the seconds it waited.
+double wait_for_reports(const std::atomic<int>& reports, int count) {
+  const auto start = std::chrono::steady_clock::now();
+  while (reports.load() < count && std::chrono::steady_clock::now() < start + 3s) {
+    std::this_thread::sleep_for(10ms);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // A requester whose reply reader leaves while its request runs is reported (planner_server cancels then); one
 // that stays is not.
 TEST(Service, RequesterThatLeavesMidRequestIsReported) {
@@ -276,25 +322,55 @@ TEST(Service, RequesterThatLeavesMidRequestIsReported) {
   ASSERT_EQ(staying.call(text_request("stays", 0.3), {10s, 0ms}).text(), "stays");
   EXPECT_EQ(left.load(), 0);
 
-  auto leaving = make_participant(33, "leaving");
-  Publisher<RequestPubSub> requests(leaving, request_topic_name("echo"), QosPreset::kServices);
-  auto replies = std::make_unique<Subscription<ReplyPubSub>>(leaving, reply_topic_name("echo"), QosPreset::kServices);
-  ASSERT_TRUE(requests.wait_for_subscribers(1, 10s));
-  ASSERT_TRUE(replies->wait_for_publishers(1, 10s));
-  auto request = text_request("abandoned", 4.0);
-  request.header().client_id("leaving-client");
-  request.header().sequence_number(1);
-  ASSERT_TRUE(requests.publish(request));
+  BareRequester leaving(make_participant(33, "leaving"), "leaving-client");
+  ASSERT_TRUE(leaving.exchange_once());
+  ASSERT_TRUE(leaving.send("abandoned", 4.0));
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while (!server.busy() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
   ASSERT_TRUE(server.busy());
-  replies.reset();  // the requester's only reply reader goes
-  const auto gone = std::chrono::steady_clock::now();
-  while (left.load() == 0 && std::chrono::steady_clock::now() < gone + 3s) std::this_thread::sleep_for(10ms);
-  std::printf("requester's departure reported after %.2f s\n",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - gone).count());
+  leaving.replies.reset();  // the requester's only reply reader goes
+  std::printf("requester's departure reported after %.2f s\n", wait_for_reports(left, 1));
   EXPECT_EQ(left.load(), 1);
   EXPECT_TRUE(server.busy());  // reported while the request still ran
+}
+
+// A requester that leaves while its request waits behind another is reported when that request starts, and
+// the handler can see it then (planner_server clears its cancel flag on entry, so it asks after the clear).
+TEST(Service, RequesterThatLeavesWhileQueuedIsReportedWhenItsRequestStarts) {
+  auto server_participant = make_participant(34, "server");
+  std::atomic<int> left{0};
+  std::mutex mutex;
+  std::vector<std::pair<std::string, bool>> seen;  // request text, whether its requester had left
+  Server* server_of_handler = nullptr;
+  Server server(server_participant, "echo", [&](const stap::msg::EchoRequest& request) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      seen.emplace_back(request.text(), server_of_handler->executing_requester_left());
+    }
+    return echo(request);
+  });
+  server_of_handler = &server;
+  server.on_requester_left([&] { ++left; });
+  Client blocker(make_participant(34, "blocker"), "echo");
+  BareRequester leaving(make_participant(34, "leaving"), "leaving-client");
+  ASSERT_TRUE(leaving.exchange_once()) << "requests executed: " << server.executed();
+  ASSERT_TRUE(blocker.wait_for_server(10s));
+  auto blocking = std::async(std::launch::async, [&] { return blocker.call(text_request("blocks", 1.5), {10s, 0ms}); });
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (!server.busy() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(leaving.send("queued", 0.1));
+  std::this_thread::sleep_for(300ms);  // "queued" waits behind "blocks"
+  leaving.replies.reset();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(left.load(), 0);  // not reported while it only waits
+  EXPECT_EQ(blocking.get().text(), "blocks");
+  wait_for_reports(left, 1);
+  EXPECT_EQ(left.load(), 1);
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (server.executed() < 3 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  std::lock_guard<std::mutex> lock(mutex);
+  const std::vector<std::pair<std::string, bool>> expected{{"ping", false}, {"blocks", false}, {"queued", true}};
+  EXPECT_EQ(seen, expected);
 }
 
 }  // namespace

@@ -106,12 +106,20 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   }
   const ReplyGate& gate() const { return gate_; }
 
-  /// `callback` runs (on a DDS thread, with locks held: keep it short, e.g. set a cancel flag) when the
-  /// requester of the request being executed leaves the graph: the last reply reader of its participant
-  /// unmatched. Requests still queued are executed as usual.
+  /// `callback` runs (with locks held: keep it short, e.g. set a cancel flag) once per executed request whose
+  /// requester leaves the graph (the last reply reader of its participant unmatched): on a DDS thread when it
+  /// leaves during the execution; on the server's thread just before the handler is called when it left while
+  /// the request was queued. Such queued requests are still executed (a restarted requester's resend of the
+  /// same request waits for that reply).
   void on_requester_left(std::function<void()> callback) {
     std::lock_guard<std::mutex> lock(mutex_);
     requester_left_ = std::move(callback);
+  }
+  /// Whether the requester of the request being executed has left the graph. A handler that resets its own
+  /// cancel state on entry checks this after the reset: the callback may have run just before the handler.
+  bool executing_requester_left() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return executing_ && executing_requester_left_;
   }
 
  private:
@@ -120,6 +128,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   struct Pending {
     std::unique_ptr<Request> request;
     GuidPrefix requester;  // participant of the request's writer: where the reply reader is expected
+    bool requester_left = false;  // its requester left the graph while the request waited in the queue
   };
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
@@ -190,7 +199,13 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
 
   void requester_left(const GuidPrefix& participant) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (executing_ && executing_requester_ == participant && requester_left_) requester_left_();
+    for (Pending& pending : queue_) {
+      if (pending.requester == participant) pending.requester_left = true;
+    }
+    if (executing_ && executing_requester_ == participant && !executing_requester_left_) {
+      executing_requester_left_ = true;
+      if (requester_left_) requester_left_();
+    }
   }
 
   void remember(const Key& key, const Reply& reply) {
@@ -213,6 +228,8 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
         queue_.pop_front();
         executing_ = true;
         executing_requester_ = pending.requester;
+        executing_requester_left_ = pending.requester_left;
+        if (executing_requester_left_ && requester_left_) requester_left_();
       }
       const Request* request = pending.request.get();
       Reply reply;
@@ -295,6 +312,7 @@ class ServiceServer : private eprosima::fastdds::dds::DataReaderListener {
   std::deque<Key> answer_order_;
   bool executing_ = false;
   GuidPrefix executing_requester_;
+  bool executing_requester_left_ = false;
   std::function<void()> requester_left_;
   bool stopping_ = false;
   std::atomic<uint64_t> executed_{0};
