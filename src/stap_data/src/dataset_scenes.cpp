@@ -29,10 +29,11 @@ NormalizationTable normalization_for_preset(const std::string& preset) {
 }
 
 DatasetScenes::DatasetScenes(sim::Skill skill, sim::SceneGeneratorOptions scene, const std::string& simulator_preset,
-                             int scene_retries)
+                             int scene_retries, int min_boxes_on_rack)
     : scene_options_(std::move(scene)), simulator_preset_(simulator_preset), scene_retries_(scene_retries) {
   scene_options_.box_sizes = simulation_for_preset(simulator_preset_).box_sizes;
   table_ = make_call_table(skill);
+  keep_crowded_rack_calls(table_, min_boxes_on_rack);
   double total = 0.0;
   for (double w : table_.weights) cumulative_.push_back(total += w);
 }

@@ -30,6 +30,7 @@ void DatasetGeneratorConfig::validate() const {
     throw ConfigError("max_failure_fraction", "must be in [0, 1]");
   }
   if (max_executions_per_sample < 1) throw ConfigError("max_executions_per_sample", "must be at least 1");
+  if (min_boxes_on_rack < 0 || min_boxes_on_rack > 4) throw ConfigError("min_boxes_on_rack", "must be in [0, 4]");
   if (simulator_preset != "head" && simulator_preset != "paper_era") {
     throw ConfigError("simulator_preset", "must be 'head' or 'paper_era', not '" + simulator_preset + "'");
   }
@@ -49,7 +50,8 @@ ShardGenerator::ShardGenerator(DatasetGeneratorConfig config) : config_(std::mov
   skill_ = *sim::parse_skill(config_.primitive);
   // The manifests record the box sizes the scenes use: the preset's.
   config_.scene.box_sizes = simulation_for_preset(config_.simulator_preset).box_sizes;
-  scenes_ = std::make_unique<DatasetScenes>(skill_, config_.scene, config_.simulator_preset, config_.scene_retries);
+  scenes_ = std::make_unique<DatasetScenes>(skill_, config_.scene, config_.simulator_preset, config_.scene_retries,
+                                            config_.min_boxes_on_rack);
 }
 
 ShardGenerator::~ShardGenerator() = default;
@@ -86,6 +88,8 @@ DatasetActionOptions action_options(const DatasetGeneratorConfig& config) {
 
 nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config) {
   nlohmann::ordered_json j = nn::config_to_json(config);
+  // Left out at its default, so that the manifests of shards generated before it existed still match.
+  if (config.min_boxes_on_rack == 0) j.erase("min_boxes_on_rack");
   j["action_sampler"] = dataset_action_sampler_version(*sim::parse_skill(config.primitive));
   return j;
 }

@@ -23,6 +23,14 @@ int SymbolicState::held() const {
   return -1;
 }
 
+int SymbolicState::boxes_on_rack() const {
+  int count = 0;
+  for (std::size_t i = 0; i < movables.size(); ++i) {
+    if (static_cast<int>(i) != kHookIndex && movables[i] == Location::kRack) ++count;
+  }
+  return count;
+}
+
 std::vector<sim::Predicate> SymbolicState::predicates() const {
   std::vector<sim::Predicate> out{{"on", {"rack", "table"}},
                                   {"aligned", {"rack"}},
@@ -139,6 +147,20 @@ CallTable make_call_table(sim::Skill skill) {
                                   : 1.0 / static_cast<double>(table.calls.size()));
   }
   return table;
+}
+
+void keep_crowded_rack_calls(CallTable& table, int at_least) {
+  if (at_least <= 0) return;
+  double kept = 0.0;
+  for (std::size_t c = 0; c < table.calls.size(); ++c) {
+    if (table.states[table.calls[c].state].boxes_on_rack() < at_least) table.weights[c] = 0.0;
+    kept += table.weights[c];
+  }
+  if (kept <= 0.0) {
+    throw InvalidArgumentError("no " + std::string(sim::to_string(table.skill)) + " call has a state with " +
+                               std::to_string(at_least) + " or more boxes on the rack");
+  }
+  for (double& w : table.weights) w /= kept;
 }
 
 sim::TaskSpec make_task(const CallTable& table, std::uint32_t call_index) {

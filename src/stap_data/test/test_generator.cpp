@@ -87,6 +87,23 @@ TEST(ShardGenerator, BadConfigIsRefused) {
   EXPECT_THROW(ShardGenerator{c}, ConfigError);
   c = tiny("pick", 0);
   EXPECT_THROW(ShardGenerator{c}, ConfigError);
+  c = tiny("place");
+  c.min_boxes_on_rack = 5;
+  EXPECT_THROW(ShardGenerator{c}, ConfigError);
+}
+
+TEST(ShardGenerator, CrowdedRackShardDrawsOnlyCrowdedStatesAndSaysSo) {
+  DatasetGeneratorConfig c = tiny("place", 8);
+  EXPECT_FALSE(generator_manifest(c).contains("min_boxes_on_rack"));  // older shards' manifests still match
+  c.min_boxes_on_rack = 3;
+  EXPECT_EQ(generator_manifest(c).at("min_boxes_on_rack"), 3);
+  ShardGenerator generator(c);
+  const GeneratedShard shard = generator.generate(0);
+  ASSERT_EQ(shard.samples.size(), 8u);
+  const CallTable table = make_call_table(sim::Skill::kPlace);
+  for (const auto& [call, stats] : shard.calls) {
+    EXPECT_GE(table.states[table.calls.at(call).state].boxes_on_rack(), 3) << table.calls.at(call).action.to_string();
+  }
 }
 
 }  // namespace

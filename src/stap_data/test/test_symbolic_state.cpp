@@ -72,6 +72,37 @@ TEST(CallTable, PickAndPlaceWeighHookAndBoxCallsHalfEach) {
   }
 }
 
+TEST(CallTable, CrowdedRackCallsAreTheOnlyOnesDrawn) {
+  CallTable table = make_call_table(Skill::kPlace);
+  const std::size_t calls = table.calls.size();
+  keep_crowded_rack_calls(table, 3);
+  ASSERT_EQ(table.calls.size(), calls);  // indices keep naming the same calls
+  double total = 0.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < calls; ++i) {
+    const int on_rack = table.states[table.calls[i].state].boxes_on_rack();
+    if (on_rack < 3) {
+      EXPECT_EQ(table.weights[i], 0.0) << table.calls[i].action.to_string();
+    } else {
+      EXPECT_GT(table.weights[i], 0.0);
+    }
+    kept += table.weights[i] > 0.0 ? 1 : 0;
+    total += table.weights[i];
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, calls);
+  // With a box in the hand at most three of the four boxes can be on the rack.
+  keep_crowded_rack_calls(table, 4);
+  for (std::size_t i = 0; i < calls; ++i) {
+    if (table.weights[i] > 0.0) {
+      EXPECT_EQ(table.calls[i].action.args[0], "hook");
+    }
+  }
+  CallTable pull = make_call_table(Skill::kPull);
+  EXPECT_THROW(keep_crowded_rack_calls(pull, 4), InvalidArgumentError);  // pull needs a box on the table
+}
+
 TEST(CallTable, TaskOfACallGeneratesAScene) {
   // A state with objects on the rack, in the hand and on the table, the rack beyond the workspace.
   const CallTable table = make_call_table(Skill::kPush);

@@ -41,9 +41,11 @@ struct DatasetScene {
 class DatasetScenes {
  public:
   /// @param scene the generator options; their box sizes are replaced by the preset's.
-  /// @throws stap::ConfigError for an unknown preset.
+  /// @param min_boxes_on_rack draws only calls of states with this many boxes on the rack or more
+  ///        (keep_crowded_rack_calls); 0 draws from the whole table.
+  /// @throws stap::ConfigError for an unknown preset; stap::InvalidArgumentError when no call is left.
   DatasetScenes(sim::Skill skill, sim::SceneGeneratorOptions scene, const std::string& simulator_preset,
-                int scene_retries);
+                int scene_retries, int min_boxes_on_rack = 0);
   ~DatasetScenes();
 
   const CallTable& call_table() const { return table_; }

@@ -53,6 +53,10 @@ struct DatasetGeneratorConfig {
   /// "head" or "paper_era" (as SkillEnvironmentConfig).
   std::string simulator_preset = "head";
   sim::SceneGeneratorOptions scene;
+  /// Draw only calls of states with at least this many boxes on the rack (0: the reference's whole table).
+  /// Shards of crowded racks supplement a dataset where such states are rare (Place with 3 boxes on the rack:
+  /// 4 % of the calls).
+  int min_boxes_on_rack = 0;
 
   /// @throws stap::ConfigError naming the bad field.
   void validate() const;
@@ -72,6 +76,8 @@ struct DatasetGeneratorConfig {
     a.field("scene_retries", scene_retries, "derived seeds tried when a scene cannot be generated", Range{0, 1000});
     a.field("simulator_preset", simulator_preset, "simulator and normalisation preset", Choices{"head", "paper_era"});
     a.field("scene", scene, "scene generator options");
+    a.field("min_boxes_on_rack", min_boxes_on_rack, "draw only calls of states with this many boxes on the rack",
+            Range{0, 4});
   }
 };
 

@@ -39,6 +39,8 @@ struct SymbolicState {
 
   /// The held movable's index, or −1 with the hand empty.
   int held() const;
+  /// How many boxes (not the hook) are on the rack.
+  int boxes_on_rack() const;
   /// "inhand(hook) on(blue_box, table) on(red_box, rack) beyondworkspace(rack)" (absent objects omitted).
   std::string to_string() const;
   /// The predicates a scene of this state must satisfy: the rack on the table, aligned, at its position
@@ -73,6 +75,12 @@ struct CallTable {
   std::vector<double> weights;
 };
 CallTable make_call_table(sim::Skill skill);
+
+/// Leaves only the calls of states with at least `at_least` boxes on the rack in the draw: the other calls
+/// keep their indices but weigh 0, and the kept weights are scaled to sum to 1 (a supplement of crowded-rack
+/// data; 0 keeps the table as it is).
+/// @throws stap::InvalidArgumentError when no call is left.
+void keep_crowded_rack_calls(CallTable& table, int at_least);
 
 /// The one-step task of `call`: the state's objects as fixed slots, its predicates as the initial state and
 /// the call as the skeleton, for sim::SceneGenerator.
