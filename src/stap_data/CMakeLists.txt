@@ -19,5 +19,9 @@ stap_add_library(stap_data
 include(CTest)
 file(GLOB STAP_DATA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.cpp)
 stap_add_gtests(SOURCES ${STAP_DATA_TESTS} LIBS stap_data TIMEOUT 240)
+if(BUILD_TESTING)
+  # The generator test proposes actions with the shipped dataset actor.
+  target_compile_definitions(test_generator PRIVATE STAP_SOURCE_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../models")
+endif()
 
 stap_install_package(DEPENDENCIES stap_core stap_sim stap_nn)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "stap_core/errors.hpp"
@@ -20,6 +22,19 @@ using Clock = std::chrono::steady_clock;
 // Streams of one execution, derived from its seed (with those of dataset_scenes.cpp).
 constexpr std::uint64_t kExecutionStream = 0x45584543ull;  // "EXEC"
 constexpr std::uint64_t kActionStream = 0x41435431ull;     // "ACT1"
+constexpr std::uint64_t kShuffleStream = 0x53485546ull;    // "SHUF": the other objects' order in the actor's state
+
+// The checksum of the proposing actor's weights, from its manifest.
+std::string actor_weights_checksum(const DatasetGeneratorConfig& config) {
+  const std::string path = (std::filesystem::path(config.action_library) / config.primitive / "sac.json").string();
+  std::ifstream in(path);
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
+  if (!in || manifest.is_discarded() || !manifest.contains("weights") || !manifest["weights"].is_object() ||
+      !manifest["weights"].contains("fnv1a64") || !manifest["weights"]["fnv1a64"].is_string()) {
+    throw nn::FileFormatError("generator.action_library: cannot read weights.fnv1a64 from " + path);
+  }
+  return manifest["weights"]["fnv1a64"].get<std::string>();
+}
 
 }  // namespace
 
@@ -31,6 +46,9 @@ void DatasetGeneratorConfig::validate() const {
   }
   if (max_executions_per_sample < 1) throw ConfigError("max_executions_per_sample", "must be at least 1");
   if (min_boxes_on_rack < 0 || min_boxes_on_rack > 4) throw ConfigError("min_boxes_on_rack", "must be in [0, 4]");
+  if (!(action_policy_noise >= 0.0 && action_policy_noise <= 2.0)) {
+    throw ConfigError("action_policy_noise", "must be in [0, 2]");
+  }
   if (simulator_preset != "head" && simulator_preset != "paper_era") {
     throw ConfigError("simulator_preset", "must be 'head' or 'paper_era', not '" + simulator_preset + "'");
   }
@@ -52,6 +70,13 @@ ShardGenerator::ShardGenerator(DatasetGeneratorConfig config) : config_(std::mov
   config_.scene.box_sizes = simulation_for_preset(config_.simulator_preset).box_sizes;
   scenes_ = std::make_unique<DatasetScenes>(skill_, config_.scene, config_.simulator_preset, config_.scene_retries,
                                             config_.min_boxes_on_rack);
+  if (!config_.action_library.empty()) {
+    nn::SkillLibraryOptions options;
+    options.skills = {config_.primitive};
+    options.normalization = normalization_for_preset(config_.simulator_preset);
+    options.simulator_preset = config_.simulator_preset;
+    action_library_ = nn::SkillLibrary::load(config_.action_library, options);
+  }
 }
 
 ShardGenerator::~ShardGenerator() = default;
@@ -88,8 +113,15 @@ DatasetActionOptions action_options(const DatasetGeneratorConfig& config) {
 
 nlohmann::ordered_json generator_manifest(const DatasetGeneratorConfig& config) {
   nlohmann::ordered_json j = nn::config_to_json(config);
-  // Left out at its default, so that the manifests of shards generated before it existed still match.
+  // Left out at their defaults, so that the manifests of shards generated before they existed still match.
   if (config.min_boxes_on_rack == 0) j.erase("min_boxes_on_rack");
+  if (config.action_library.empty()) {
+    j.erase("action_library");
+    j.erase("action_policy_noise");
+  } else {
+    // The labels depend on the actor, and the directory could hold another one later.
+    j["action_library_weights"] = actor_weights_checksum(config);
+  }
   j["action_sampler"] = dataset_action_sampler_version(*sim::parse_skill(config.primitive));
   return j;
 }
@@ -132,7 +164,20 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     const sim::SkeletonAction& action = table.calls[call].action;
     const WorldSnapshot& state = drawn->scene.snapshot;
     std::mt19937_64 action_rng(nn::derive_seed(seed, kActionStream, 0));
-    const sim::Action a = dataset_action(skill_, state, action.args, action_rng, action_options(config_));
+    std::vector<int> argument_rows;
+    for (const std::string& name : action.args) argument_rows.push_back(find_object_row(state.objects, name));
+    sim::Action a{};
+    if (action_library_) {
+      std::mt19937_64 shuffle(nn::derive_seed(seed, kShuffleStream, 0));
+      const StateVector policy_state = encode_policy_state(state.observation(), argument_rows, &shuffle, normalization);
+      const ActionVector mean = nn::policy_action(action_library_->skill(config_.primitive), policy_state);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      for (int i = 0; i < kActionDimension; ++i) {
+        a[static_cast<std::size_t>(i)] = std::clamp(mean[i] + config_.action_policy_noise * normal(action_rng), -1.0, 1.0);
+      }
+    } else {
+      a = dataset_action(skill_, state, action.args, action_rng, action_options(config_));
+    }
 
     sim::Simulator& simulator = scenes_->simulator(call);
     simulator.restore(state);
@@ -151,8 +196,6 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
       ++failures_kept;
     }
 
-    std::vector<int> argument_rows;
-    for (const std::string& name : action.args) argument_rows.push_back(find_object_row(state.objects, name));
     nn::DatasetSample sample;
     sample.transition.state = encode_dynamics_state(state.observation(), argument_rows, normalization);
     sample.transition.next_state = encode_dynamics_state(result.state.observation(), argument_rows, normalization);

@@ -92,6 +92,37 @@ TEST(ShardGenerator, BadConfigIsRefused) {
   EXPECT_THROW(ShardGenerator{c}, ConfigError);
 }
 
+TEST(ShardGenerator, ActorProposedActionsLieAroundTheActorsAction) {
+  DatasetGeneratorConfig c = tiny("place", 10);
+  c.action_library = std::string(STAP_SOURCE_MODELS_DIR) + "/dataset";
+  c.action_policy_noise = 0.0;  // the actor's own actions
+  const nlohmann::ordered_json manifest = generator_manifest(c);
+  EXPECT_EQ(manifest.at("action_library"), c.action_library);
+  EXPECT_EQ(manifest.at("action_library_weights").get<std::string>().size(), 16u);
+  ShardGenerator deterministic(c);
+  const GeneratedShard exact = deterministic.generate(0);
+  c.action_policy_noise = 0.3;
+  ShardGenerator noisy(c);
+  const GeneratedShard around = noisy.generate(0);
+  ShardGenerator sampler(tiny("place", 10));
+  const GeneratedShard sampled = sampler.generate(0);
+  ASSERT_EQ(exact.samples.size(), 10u);
+  ASSERT_EQ(around.samples.size(), 10u);
+  // Same executions (the same seeds draw the same calls and scenes) until balancing drops a failure; compare the
+  // first sample, kept in all three.
+  const auto& a0 = exact.samples[0].transition;
+  const auto& n0 = around.samples[0].transition;
+  const auto& s0 = sampled.samples[0].transition;
+  EXPECT_EQ(exact.samples[0].scene_seed, around.samples[0].scene_seed);
+  EXPECT_NE(a0.action, s0.action);
+  double distance = 0.0;
+  for (int i = 0; i < 4; ++i) distance += std::abs(a0.action[i] - n0.action[i]);
+  EXPECT_GT(distance, 0.0);
+  EXPECT_LT(distance, 4 * 1.5);  // within a few sigma of the actor's action
+  c.action_library = "/nonexistent";
+  EXPECT_THROW(generator_manifest(c), nn::FileFormatError);
+}
+
 TEST(ShardGenerator, CrowdedRackShardDrawsOnlyCrowdedStatesAndSaysSo) {
   DatasetGeneratorConfig c = tiny("place", 8);
   EXPECT_FALSE(generator_manifest(c).contains("min_boxes_on_rack"));  // older shards' manifests still match

@@ -32,6 +32,7 @@
 #include "stap_data/dataset_scenes.hpp"
 #include "stap_data/symbolic_state.hpp"
 #include "stap_nn/dataset_shard.hpp"
+#include "stap_nn/skill_library.hpp"
 #include "stap_sim/scene_generator.hpp"
 
 namespace stap::data {
@@ -57,6 +58,12 @@ struct DatasetGeneratorConfig {
   /// Shards of crowded racks supplement a dataset where such states are rare (Place with 3 boxes on the rack:
   /// 4 % of the calls).
   int min_boxes_on_rack = 0;
+  /// Empty: actions from the dataset sampler (dataset_action.hpp). Otherwise a skill library directory whose
+  /// actor proposes every action, as the planner does: its deterministic action + N(0, action_policy_noise²),
+  /// clamped to [−1, 1], so that the labels land where policy CEM searches (σ 0.3 around the policy). The
+  /// manifest records the actor's weights checksum beside the directory.
+  std::string action_library;
+  double action_policy_noise = 0.3;
 
   /// @throws stap::ConfigError naming the bad field.
   void validate() const;
@@ -78,6 +85,9 @@ struct DatasetGeneratorConfig {
     a.field("scene", scene, "scene generator options");
     a.field("min_boxes_on_rack", min_boxes_on_rack, "draw only calls of states with this many boxes on the rack",
             Range{0, 4});
+    a.field("action_library", action_library, "skill library whose actor proposes the actions (empty: the sampler)");
+    a.field("action_policy_noise", action_policy_noise, "sigma around the actor's action (normalised units)",
+            Range{0.0, 2.0});
   }
 };
 
@@ -144,6 +154,7 @@ class ShardGenerator {
   DatasetGeneratorConfig config_;
   sim::Skill skill_ = sim::Skill::kPick;
   std::unique_ptr<DatasetScenes> scenes_;
+  std::unique_ptr<nn::SkillLibrary> action_library_;  // set when config_.action_library names one
 };
 
 /// The names of the failure reasons in enum order, "none" first (a shard's failure_reasons).
