@@ -43,4 +43,15 @@ sim::Action dataset_action(sim::Skill skill, const WorldSnapshot& state, const s
   return a;
 }
 
+sim::Action planner_like_action(const nn::LibrarySkill& skill, const StateVector& policy_state, double sigma,
+                                std::mt19937_64& rng) {
+  const ActionVector mean = nn::policy_action(skill, policy_state);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  sim::Action a{};
+  for (int i = 0; i < kActionDimension; ++i) {
+    a[static_cast<std::size_t>(i)] = std::clamp(mean[i] + sigma * normal(rng), -1.0, 1.0);
+  }
+  return a;
+}
+
 }  // namespace stap::data

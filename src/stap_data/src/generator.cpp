@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <random>
 
 #include "stap_core/errors.hpp"
@@ -24,16 +23,10 @@ constexpr std::uint64_t kExecutionStream = 0x45584543ull;  // "EXEC"
 constexpr std::uint64_t kActionStream = 0x41435431ull;     // "ACT1"
 constexpr std::uint64_t kShuffleStream = 0x53485546ull;    // "SHUF": the other objects' order in the actor's state
 
-// The checksum of the proposing actor's weights, from its manifest.
+// The checksum of the proposing actor's weights, from its manifest. @throws nn::FileFormatError.
 std::string actor_weights_checksum(const DatasetGeneratorConfig& config) {
-  const std::string path = (std::filesystem::path(config.action_library) / config.primitive / "sac.json").string();
-  std::ifstream in(path);
-  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
-  if (!in || manifest.is_discarded() || !manifest.contains("weights") || !manifest["weights"].is_object() ||
-      !manifest["weights"].contains("fnv1a64") || !manifest["weights"]["fnv1a64"].is_string()) {
-    throw nn::FileFormatError("generator.action_library: cannot read weights.fnv1a64 from " + path);
-  }
-  return manifest["weights"]["fnv1a64"].get<std::string>();
+  return nn::read_manifest((std::filesystem::path(config.action_library) / config.primitive / "sac").string())
+      .weights_fnv1a64;
 }
 
 }  // namespace
@@ -170,11 +163,8 @@ GeneratedShard ShardGenerator::generate(std::uint32_t index, const std::function
     if (action_library_) {
       std::mt19937_64 shuffle(nn::derive_seed(seed, kShuffleStream, 0));
       const StateVector policy_state = encode_policy_state(state.observation(), argument_rows, &shuffle, normalization);
-      const ActionVector mean = nn::policy_action(action_library_->skill(config_.primitive), policy_state);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      for (int i = 0; i < kActionDimension; ++i) {
-        a[static_cast<std::size_t>(i)] = std::clamp(mean[i] + config_.action_policy_noise * normal(action_rng), -1.0, 1.0);
-      }
+      a = planner_like_action(action_library_->skill(config_.primitive), policy_state, config_.action_policy_noise,
+                              action_rng);
     } else {
       a = dataset_action(skill_, state, action.args, action_rng, action_options(config_));
     }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "stap_core/errors.hpp"
+#include "stap_data/dataset_action.hpp"
 #include "stap_nn/random.hpp"
 
 namespace stap::data {
@@ -80,17 +81,15 @@ HeldOutEpisode evaluate_held_out_episode(SkillEnvironment& environment, const Se
   episode.index = index;
   episode.seed = held_out_episode_seed(config, index);
   std::mt19937_64 noise(nn::derive_seed(episode.seed, kPlannerNoiseStream, 0));
-  std::normal_distribution<double> normal(0.0, 1.0);
   for (const SkillUnderTest& s : skills) {
     if (s.skill == nullptr || s.skill->rollout.actor == nullptr) {
       throw InvalidArgumentError("skill under test '" + s.name + "' has no actor");
     }
     const SkillObservation obs = environment.reset(episode.seed);
     const ActionVector deterministic = nn::policy_action(*s.skill, obs.policy_state);
+    const sim::Action planner_like = planner_like_action(*s.skill, obs.policy_state, config.planner_noise, noise);
     ActionVector noisy = deterministic;
-    for (int i = 0; i < kActionDimension; ++i) {
-      noisy[i] = static_cast<float>(std::clamp(deterministic[i] + config.planner_noise * normal(noise), -1.0, 1.0));
-    }
+    for (int i = 0; i < kActionDimension; ++i) noisy[i] = static_cast<float>(planner_like[static_cast<std::size_t>(i)]);
     SkillEpisodeOutcome outcome;
     outcome.deterministic = execute(environment, episode.seed, *s.skill, deterministic);
     outcome.planner_like = execute(environment, episode.seed, *s.skill, noisy);

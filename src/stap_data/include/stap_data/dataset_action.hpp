@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "stap_core/snapshot.hpp"
+#include "stap_nn/skill_library.hpp"
 #include "stap_sim/primitive.hpp"
 
 namespace stap::data {
@@ -38,5 +39,11 @@ struct DatasetActionOptions {
 /// @throws stap::NotFoundError for an argument not in the state.
 sim::Action dataset_action(sim::Skill skill, const WorldSnapshot& state, const std::vector<std::string>& arguments,
                            std::mt19937_64& rng, const DatasetActionOptions& options = {});
+
+/// The action policy CEM starts its search around: the skill's deterministic action + N(0, sigma²) per
+/// dimension, clamped to [−1, 1] (the held-out evaluation's planner-like actions, and the generator's
+/// `action_library` actions).
+sim::Action planner_like_action(const nn::LibrarySkill& skill, const StateVector& policy_state, double sigma,
+                                std::mt19937_64& rng);
 
 }  // namespace stap::data

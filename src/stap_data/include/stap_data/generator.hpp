@@ -55,8 +55,8 @@ struct DatasetGeneratorConfig {
   std::string simulator_preset = "head";
   sim::SceneGeneratorOptions scene;
   /// Draw only calls of states with at least this many boxes on the rack (0: the reference's whole table).
-  /// Shards of crowded racks supplement a dataset where such states are rare (Place with 3 boxes on the rack:
-  /// 4 % of the calls).
+  /// Shards of crowded racks supplement a dataset where such states are rare (of Place's draw, 7 % has 3 or
+  /// more boxes on the rack).
   int min_boxes_on_rack = 0;
   /// Empty: actions from the dataset sampler (dataset_action.hpp). Otherwise a skill library directory whose
   /// actor proposes every action, as the planner does: its deterministic action + N(0, action_policy_noise²),
