@@ -21,6 +21,13 @@ if [ "$setup" -eq 1 ]; then
 fi
 [ "$test" -eq 1 ] || exit 0
 
+# Shared-memory segments of DDS processes that died (a killed component, an aborted test run) stay in /dev/shm
+# until removed; this removes only those whose owner is gone.
+if command -v fastdds >/dev/null; then
+  log "removing shared-memory segments of dead DDS processes (fastdds shm clean)"
+  fastdds shm clean >/dev/null 2>&1 || log "fastdds shm clean failed; going on"
+fi
+
 log "running the tests (ctest -j2 per package)"
 status=0
 colcon test --return-code-on-test-failure --event-handlers console_cohesion+ --ctest-args -j2 "$@" || status=$?

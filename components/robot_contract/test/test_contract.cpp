@@ -21,8 +21,8 @@ struct ScriptedRobotBackend {
   }
 };
 
-INSTANTIATE_TYPED_TEST_SUITE_P(SimServer, RobotContract, ::testing::Types<SimServerBackend>);
-INSTANTIATE_TYPED_TEST_SUITE_P(ScriptedRobot, RobotContract, ::testing::Types<ScriptedRobotBackend>);
+INSTANTIATE_TYPED_TEST_SUITE_P(SimServer, RobotContract, ::testing::Types<SimServerBackend>, );
+INSTANTIATE_TYPED_TEST_SUITE_P(ScriptedRobot, RobotContract, ::testing::Types<ScriptedRobotBackend>, );
 
 }  // namespace
 }  // namespace robot_contract

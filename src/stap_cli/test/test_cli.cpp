@@ -46,7 +46,7 @@ struct Tool {
   Program program{"tool", "A test tool.", BuildInfo{"abc123", "Release"}};
   Options o;
   int ran = 0;
-  std::function<int()> body = [this] { return 0; };
+  std::function<int()> body = [] { return 0; };
 
   Tool() {
     program.domain(o.domain);

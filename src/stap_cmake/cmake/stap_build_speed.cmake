@@ -1,20 +1,26 @@
 # Build speed, included by stap_conventions.cmake (measured figures: README, "Building by hand").
 #
 #   STAP_CCACHE (ON)   compile through ccache when it is installed, so that a rebuild from nothing (rm -rf build
-#                      install) of unchanged sources takes the cache's answers.
-#   STAP_PCH (OFF)     precompiled headers: stap_add_library(... PCH <header>...) for a library's heavy
+#                      install) of unchanged sources takes the cache's answers, in this clone or in one at
+#                      another path (CCACHE_BASEDIR is the workspace).
+#   STAP_PCH (ON with clang, OFF with GCC)
+#                      precompiled headers: stap_add_library(... PCH <header>...) for a library's heavy
 #                      third-party headers, and one shared precompiled header per package for its tests
-#                      (gtest, gmock and the PCH list given to stap_add_gtests). Off by default. With GCC a
-#                      whole clean build took more CPU (its .gch files are 120-190 MB and every TU loads one);
-#                      with clang (CC=clang CXX=clang++) a build from nothing took 9 min 19 s instead of GCC's
-#                      15 min 18 s, but a clang PCH names its own absolute path, so ccache entries cannot be
-#                      shared between clones at different paths (CI's clean clone would rebuild everything).
+#                      (gtest, gmock and the PCH list given to stap_add_gtests). Worth it with clang, whose PCH
+#                      is read lazily; not with GCC, whose .gch files are 120-190 MB and loaded whole by every
+#                      TU (a whole clean build took more CPU). `CC=clang CXX=clang++ launch_scripts/setup.sh`
+#                      builds with clang.
 #   STAP_LLD (ON)      link with lld when it is installed (several times faster than ld.bfd on the tests).
 
 include_guard(GLOBAL)
 
 option(STAP_CCACHE "Compile through ccache when it is installed" ON)
-option(STAP_PCH "Precompile heavy third-party headers (one PCH per library, one shared by a package's tests)" OFF)
+set(_stap_pch_default OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(_stap_pch_default ON)
+endif()
+option(STAP_PCH "Precompile heavy third-party headers (one PCH per library, one shared by a package's tests)"
+       ${_stap_pch_default})
 option(STAP_LLD "Link with lld when it is installed" ON)
 
 if(STAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -23,18 +29,14 @@ if(STAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
     # Sources compiled with a precompiled header are cacheable only with this sloppiness (ccache manual,
     # "Precompiled headers"); the .gch is new after every clean build, hence the mtime/ctime entries.
     # CCACHE_BASEDIR makes the paths inside the workspace relative (colcon builds every package in
-    # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries.
-    # Not with precompiled headers: a clang PCH names the absolute path of the header it was built from, so one
-    # restored from a clone at another path fails every TU that misses ("could not find file ... referenced by
-    # AST file"); without the base directory, entries of another path simply miss.
+    # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries; a
+    # clang PCH restored from such an entry works there because it embeds the files it was built from
+    # (_stap_pch_flags). Depend mode: ccache takes the included files from the compiler's own -MD list instead
+    # of running the preprocessor once more on every miss, the cost of a build from nothing through ccache.
     get_filename_component(_stap_workspace "${CMAKE_BINARY_DIR}/../.." ABSOLUTE)
-    set(_stap_ccache_basedir CCACHE_BASEDIR=${_stap_workspace})
-    if(STAP_PCH)
-      set(_stap_ccache_basedir)
-    endif()
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
         CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${_stap_ccache_basedir} ${STAP_CCACHE_PROGRAM})
+        CCACHE_BASEDIR=${_stap_workspace} CCACHE_DEPEND=1 ${STAP_CCACHE_PROGRAM})
   endif()
 endif()
 
@@ -58,24 +60,35 @@ set(STAP_PCH_DDS ${STAP_PCH_CORE}
     <fastdds/dds/subscriber/SampleInfo.hpp> <fastdds/dds/topic/Topic.hpp> <fastdds/dds/topic/TypeSupport.hpp>)
 
 # Clang writes the headers' modification times into a PCH unless told not to, and ccache can only reuse a PCH
-# (and the objects compiled with it) without them.
+# (and the objects compiled with it) without them. It also names the absolute path of every file the PCH was
+# built from (its cmake_pch.hxx in this build tree among them) and reads them again when it is used; embedded,
+# the PCH stands alone, so one that ccache restores into a clone at another path still works ("could not find
+# file ... referenced by AST file" otherwise).
 function(_stap_pch_flags target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    target_compile_options(${target} PRIVATE "SHELL:-Xclang -fno-pch-timestamp")
+    target_compile_options(${target} PRIVATE "SHELL:-Xclang -fno-pch-timestamp"
+                                             "SHELL:-Xclang -fmodules-embed-all-files")
   endif()
 endfunction()
 
-# Adds precompiled headers to `target` (nothing when STAP_PCH is OFF).
-function(_stap_precompile target)
-  if(STAP_PCH AND ARGN)
+# Building a PCH costs about as much CPU as compiling three or four of the sources that use it (clang: 3.4 s for
+# sim_server's, which saved 0.9-2.2 s on each of its sources), so targets with fewer sources compile without one.
+set(STAP_PCH_MIN_SOURCES 4 CACHE STRING "Fewest sources (of a library, a program or a package's tests) given a PCH")
+
+# Adds precompiled headers to `target` (nothing when STAP_PCH is OFF or `sources` are too few).
+function(_stap_precompile target sources)
+  list(LENGTH sources count)
+  if(STAP_PCH AND ARGN AND count GREATER_EQUAL STAP_PCH_MIN_SOURCES)
     target_precompile_headers(${target} PRIVATE ${ARGN})
     _stap_pch_flags(${target})
   endif()
 endfunction()
 
 # The first test of a package builds the PCH, the others reuse it (same flags: one gtest_main executable each).
-function(_stap_precompile_test target first_test)
-  if(NOT STAP_PCH)
+# `sources` are all the test sources of the package.
+function(_stap_precompile_test target first_test sources)
+  list(LENGTH sources count)
+  if(NOT STAP_PCH OR count LESS STAP_PCH_MIN_SOURCES)
     return()
   endif()
   if(target STREQUAL first_test)

@@ -67,7 +67,8 @@ endfunction()
 function(_stap_apply_flags target)
   _stap_use_build_info(${target})
   # -Wno-maybe-uninitialized: GCC 12 reports false positives inside Eigen's fixed-size reductions with AVX-512.
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter
+                                           $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   if(STAP_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -92,7 +93,7 @@ function(stap_add_library name)
     $<INSTALL_INTERFACE:include>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   _stap_apply_flags(${name})
-  _stap_precompile(${name} ${ARG_PCH})
+  _stap_precompile(${name} "${ARG_SOURCES}" ${ARG_PCH})
   set(_STAP_LIBRARY_PCH ${ARG_PCH} PARENT_SCOPE)  # the package's tests precompile the same headers
   install(TARGETS ${name} EXPORT ${PROJECT_NAME}Targets
     LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin
@@ -104,7 +105,7 @@ function(stap_add_executable name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   _stap_apply_flags(${name})
-  _stap_precompile(${name} ${ARG_PCH})
+  _stap_precompile(${name} "${ARG_SOURCES}" ${ARG_PCH})
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
@@ -125,7 +126,7 @@ function(stap_add_gtests)
     add_executable(${test_name} ${source})
     target_link_libraries(${test_name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
     _stap_apply_flags(${test_name})
-    _stap_precompile_test(${test_name} ${first_test} ${_STAP_LIBRARY_PCH} ${ARG_PCH})
+    _stap_precompile_test(${test_name} ${first_test} "${ARG_SOURCES}" ${_STAP_LIBRARY_PCH} ${ARG_PCH})
     # No XML_OUTPUT_DIR: colcon test-result would count every test twice. PRE_TEST: the test list is read
     # when ctest runs, not by running every test binary at build time.
     gtest_discover_tests(${test_name}

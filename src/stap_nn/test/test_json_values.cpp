@@ -66,10 +66,11 @@ TEST(JsonValues, ArrayAndObjectChecks) {
 TEST(JsonValues, MalformedTextIsAParseErrorWithItsPosition) {
   for (const char* bad : {"", "{", "[1,]", "{\"a\":1,}", "{\"a\" 1}", "01", "1.", "-", "\"abc", "tru", "[1] 2",
                           "\"\\x\"", "nan", "{1:2}", "\"a\nb\""}) {
-    EXPECT_THROW(Json::parse(bad), Json::parse_error) << bad;
+    // A named result: GCC reports an ignored [[nodiscard]] value even through a cast to void.
+    EXPECT_THROW(const Json parsed = Json::parse(bad), Json::parse_error) << bad;
   }
   try {
-    static_cast<void>(Json::parse("[1, 2,, 3]"));
+    const Json parsed = Json::parse("[1, 2,, 3]");
     FAIL();
   } catch (const Json::parse_error& e) {
     EXPECT_EQ(e.byte, 7u);

@@ -62,7 +62,7 @@ TEST(PlannerPresets, FactoryKnowsEveryMethod) {
 // Q-heads'), scod_policy_cem SCOD's; both shipped presets have both, and the name of the old meaning
 // (scod_ensemble, say) is no method.
 TEST(PlannerPresets, UncertaintyMethodsNameTheirModel) {
-  for (const std::string& name : {"cpu", "paper"}) {
+  for (const char* name : {"cpu", "paper"}) {
     const PlannerPreset p = load_planner_preset(name);
     EXPECT_GT(p.ensemble_policy_cem.objective.uncertainty_filter_per_step, 0) << name;
     EXPECT_GT(p.scod_policy_cem.objective.uncertainty_filter_per_step, 0) << name;
