@@ -1,8 +1,8 @@
 # Build speed, included by stap_conventions.cmake (measured figures: README, "Building by hand").
 #
 #   STAP_CCACHE (ON)   compile through ccache when it is installed, so that a rebuild from nothing (rm -rf build
-#                      install) of unchanged sources takes the cache's answers, in this clone or in one at
-#                      another path (CCACHE_BASEDIR is the workspace).
+#                      install) of unchanged sources takes the cache's answers, in this clone or (without
+#                      precompiled headers) in one at another path (CCACHE_BASEDIR is the workspace).
 #   STAP_PCH (ON with clang, OFF with GCC)
 #                      precompiled headers: stap_add_library(... PCH <header>...) for a library's heavy
 #                      third-party headers, and one shared precompiled header per package for its tests
@@ -29,10 +29,12 @@ if(STAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
     # Sources compiled with a precompiled header are cacheable only with this sloppiness (ccache manual,
     # "Precompiled headers"); the .gch is new after every clean build, hence the mtime/ctime entries.
     # CCACHE_BASEDIR makes the paths inside the workspace relative (colcon builds every package in
-    # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries; a
-    # clang PCH restored from such an entry works there because it embeds the files it was built from
-    # (_stap_pch_flags). Depend mode: ccache takes the included files from the compiler's own -MD list instead
-    # of running the preprocessor once more on every miss, the cost of a build from nothing through ccache.
+    # <workspace>/build/<package>), so a clone at another path, as CI's clean clone, hits the same entries.
+    # Not the sources compiled with a PCH: the PCH's content names its build tree, so they miss at another
+    # path (83 of 397 units hit there with clang), but a PCH restored there would still work, as it embeds the
+    # files it was built from (_stap_pch_flags). Depend mode: ccache takes the included files from the
+    # compiler's own -MD list instead of running the preprocessor once more on every miss, the cost of a build
+    # from nothing through ccache.
     get_filename_component(_stap_workspace "${CMAKE_BINARY_DIR}/../.." ABSOLUTE)
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
         CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
@@ -62,8 +64,8 @@ set(STAP_PCH_DDS ${STAP_PCH_CORE}
 # Clang writes the headers' modification times into a PCH unless told not to, and ccache can only reuse a PCH
 # (and the objects compiled with it) without them. It also names the absolute path of every file the PCH was
 # built from (its cmake_pch.hxx in this build tree among them) and reads them again when it is used; embedded,
-# the PCH stands alone, so one that ccache restores into a clone at another path still works ("could not find
-# file ... referenced by AST file" otherwise).
+# the PCH stands alone, so one restored from the cache after its build tree moved or was deleted still works
+# ("could not find file ... referenced by AST file" otherwise).
 function(_stap_pch_flags target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     target_compile_options(${target} PRIVATE "SHELL:-Xclang -fno-pch-timestamp"
