@@ -75,7 +75,8 @@ endfunction()
 
 # Building a PCH costs about as much CPU as compiling three or four of the sources that use it (clang: 3.4 s for
 # sim_server's, which saved 0.9-2.2 s on each of its sources), so targets with fewer sources compile without one.
-set(STAP_PCH_MIN_SOURCES 4 CACHE STRING "Fewest sources (of a library, a program or a package's tests) given a PCH")
+set(STAP_PCH_MIN_SOURCES 4 CACHE STRING
+    "Fewest sources (of a library, a program or one stap_add_gtests call) given a PCH")
 
 # Adds precompiled headers to `target` (nothing when STAP_PCH is OFF or `sources` are too few).
 function(_stap_precompile target sources)
@@ -87,7 +88,7 @@ function(_stap_precompile target sources)
 endfunction()
 
 # The first test of a package builds the PCH, the others reuse it (same flags: one gtest_main executable each).
-# `sources` are all the test sources of the package.
+# `sources` are all the test sources of that stap_add_gtests call.
 function(_stap_precompile_test target first_test sources)
   list(LENGTH sources count)
   if(NOT STAP_PCH OR count LESS STAP_PCH_MIN_SOURCES)
